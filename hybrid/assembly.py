@@ -24,10 +24,9 @@ def _cell_compliances(mesh: Mesh, material: MaterialSpec) -> np.ndarray:
     mats = list(material)
     if len(mats) != mesh.ncells:
         raise ValueError(f"got {len(mats)} materials for {mesh.ncells} cells")
-    unique = {id(m): m.compliance for m in mats}
-    keys = list(unique)
-    index = np.fromiter((keys.index(id(m)) if len(keys) > 1 else 0 for m in mats), np.int64, len(mats))
-    return np.stack([unique[k] for k in keys])[index]
+    keys = np.fromiter(map(id, mats), np.int64, len(mats))
+    _, first, index = np.unique(keys, return_index=True, return_inverse=True)
+    return np.stack([mats[i].compliance for i in first])[index]
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,7 +93,9 @@ class Assembly:
 
 def _csr_from_blocks(n: int, parts: list[tuple[np.ndarray, np.ndarray]]) -> sp.csr_matrix:
     rows, cols, vals = [], [], []
+    index = np.int32 if n < 2 ** 31 and sum(Ke.size for _, Ke in parts) < 2 ** 31 else np.int64
     for dofs, Ke in parts:
+        dofs = dofs.astype(index)
         m = dofs.shape[1]
         rows.append(np.repeat(dofs, m, axis=1).ravel())
         cols.append(np.tile(dofs, (1, m)).ravel())

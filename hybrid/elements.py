@@ -276,10 +276,26 @@ def partner_element(element: str, nnodes: int) -> type[Element]:
     return _PARTNERS[key]
 
 
+#: Elements computed together: the batched temporaries of one chunk (~20 MB for ps5)
+#: stay in cache-sized pieces; one block of a million cells would need gigabytes.
+ELEMENT_CHUNK = 8192
+
+
 def element_matrices(element: type[Element], X: np.ndarray, C: np.ndarray,
                      cell_ids: np.ndarray | None = None) -> ElementMatrices:
-    """Validate the geometry, then compute the matrices of all elements in one block."""
+    """Validate the geometry, then compute the matrices of all elements (vectorized over
+    chunks of ``ELEMENT_CHUNK`` elements)."""
     X = np.asarray(X, float)
     ids = np.arange(len(X)) if cell_ids is None else cell_ids
-    element.validate(X, ids)
-    return element.matrices(X, np.broadcast_to(C, (len(X), 3, 3)))
+    C = np.broadcast_to(C, (len(X), 3, 3))
+    parts = []
+    for s in range(0, len(X), ELEMENT_CHUNK):
+        chunk = slice(s, s + ELEMENT_CHUNK)
+        element.validate(X[chunk], ids[chunk])
+        parts.append(element.matrices(X[chunk], C[chunk]))
+    if len(parts) == 1:
+        return parts[0]
+    return ElementMatrices(np.concatenate([p.K for p in parts]),
+                           None if parts[0].recovery is None else
+                           np.concatenate([p.recovery for p in parts]),
+                           np.concatenate([p.J0 for p in parts]))

@@ -1,13 +1,18 @@
 """Sparse factorization backends behind one small interface.
 
-``factorize(K, backend)`` returns an object with ``solve(B)`` for a dense right-hand side
-(n,) or (n, k), ``nnz`` (entries stored in the factors) and ``backend`` (the
-:class:`Backend` actually used). The default, ``SUPERLU``, needs only scipy. Optional
-backends import their packages lazily, so ``import hybrid`` never needs them:
+``factorize(K, backend, schur_dofs)`` returns an object with ``solve(B)`` for a dense
+right-hand side (n,) or (n, k), ``flexibility(W)`` = ``W K^-1 W^T`` for a sparse (r, n)
+``W``, ``nnz`` (entries stored in the factors) and ``backend`` (the :class:`Backend`
+actually used). The default, ``SUPERLU``, needs only scipy. Optional backends import
+their packages lazily, so ``import hybrid`` never needs them:
 
 ``MUMPS``
     petsc4py (PETSc built with MUMPS), serial, Cholesky of the SPD matrix; ``solve`` of a
-    block of right-hand sides is one MUMPS multi-RHS solve (``MatMatSolve``).
+    block of right-hand sides is one MUMPS multi-RHS solve (``MatMatSolve``). With
+    ``schur_dofs`` the factorization also returns the dense Schur complement of ``K`` on
+    those dofs (MUMPS ICNTL(19), reached through PETSc's C API with ctypes because
+    petsc4py does not wrap ``MatFactorSetSchurIS``), and ``flexibility(W)`` for a ``W``
+    supported on them costs one small dense Cholesky instead of ``r`` sparse solves.
 ``AUTO``
     ``MUMPS`` if petsc4py with MUMPS is importable, else ``SUPERLU``
     (see :func:`resolve_backend`).
@@ -16,12 +21,14 @@ A singular ``K`` raises :class:`numpy.linalg.LinAlgError` in every backend.
 """
 from __future__ import annotations
 
+import ctypes
 import itertools
 import sys
 from enum import Enum
 from functools import lru_cache
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -43,10 +50,28 @@ class Backend(str, Enum):
 NULL_PIVOT = 1e-10
 
 
-class _SuperLU:
-    backend = Backend.SUPERLU
+#: Columns of ``W^T`` solved at once by the generic ``flexibility`` (memory n x _CHUNK).
+_CHUNK = 128
 
-    def __init__(self, K: sp.spmatrix):
+
+class _Factorization:
+    def solve(self, B: np.ndarray) -> np.ndarray:   # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def flexibility(self, W: sp.spmatrix) -> np.ndarray:
+        """``W K^-1 W^T`` (r, r), symmetric, by solves with chunks of ``W^T``'s columns."""
+        WT = sp.csc_matrix(W.T)
+        S = np.empty((W.shape[0], W.shape[0]))
+        for j in range(0, W.shape[0], _CHUNK):
+            S[:, j:j + _CHUNK] = W @ self.solve(WT[:, j:j + _CHUNK].toarray())
+        return 0.5 * (S + S.T)
+
+
+class _SuperLU(_Factorization):
+    backend = Backend.SUPERLU
+    schur_dofs = None
+
+    def __init__(self, K: sp.spmatrix, schur_dofs=None):
         try:
             self._lu = spla.splu(sp.csc_matrix(K), permc_spec="MMD_AT_PLUS_A",
                                  options={"SymmetricMode": True})
@@ -68,8 +93,9 @@ class _SuperLU:
 
 #: MUMPS ICNTL(7), the fill-reducing ordering: 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS,
 #: 6 QAMD, 7 automatic. Debian's PETSc/MUMPS has no METIS/SCOTCH in MUMPS (a request
-#: for them silently falls back to automatic); PORD gave the smallest factors and the
-#: fastest factorization on the punch meshes (benchmarks/bench_punch.py).
+#: for them silently falls back to automatic); PORD gave the smallest factors on the punch
+#: meshes (benchmarks/bench_punch.py). With a Schur complement requested MUMPS uses AMD
+#: whatever ICNTL(7) says (level 5 punch mesh: 92M factor entries against PORD's 65M).
 MUMPS_ORDERING = 4
 
 _MUMPS_ERRORS = {
@@ -106,10 +132,47 @@ def _mumps_available() -> bool:
         return False
 
 
-class _Mumps:
+@lru_cache(maxsize=None)
+def _petsc_c():
+    """ctypes handle of the libpetsc that petsc4py loaded, with the few Schur-complement
+    functions petsc4py does not wrap declared; None if it cannot be found."""
+    _petsc()
+    try:
+        with open("/proc/self/maps") as maps:
+            paths = {line.split()[-1] for line in maps if "/libpetsc" in line}
+    except OSError:
+        return None
+    if len(paths) != 1:
+        return None
+    lib = ctypes.CDLL(paths.pop())
+    vp, pint = ctypes.c_void_p, ctypes.POINTER(np.ctypeslib.as_ctypes_type(_petsc().IntType))
+    pdouble = ctypes.POINTER(ctypes.POINTER(ctypes.c_double))
+    signatures = {"MatFactorSetSchurIS": [vp, vp],
+                  "MatFactorCreateSchurComplement": [vp, ctypes.POINTER(vp),
+                                                     ctypes.POINTER(ctypes.c_int)],
+                  "MatGetSize": [vp, pint, pint],
+                  "MatDenseGetArrayRead": [vp, pdouble],
+                  "MatDenseRestoreArrayRead": [vp, pdouble],
+                  "MatDestroy": [ctypes.POINTER(vp)]}
+    try:
+        for name, args in signatures.items():
+            fn = getattr(lib, name)
+            fn.argtypes, fn.restype = args, ctypes.c_int
+    except AttributeError:
+        return None
+    return lib
+
+
+def _petsc_call(lib, name: str, *args) -> None:
+    code = getattr(lib, name)(*args)
+    if code:
+        raise np.linalg.LinAlgError(f"PETSc {name} failed with error code {code}")
+
+
+class _Mumps(_Factorization):
     backend = Backend.MUMPS
 
-    def __init__(self, K: sp.spmatrix, ordering: int = MUMPS_ORDERING):
+    def __init__(self, K: sp.spmatrix, schur_dofs=None, ordering: int = MUMPS_ORDERING):
         PETSc = _petsc()
         self._PETSc = PETSc
         K = sp.csr_matrix(K, dtype=float)
@@ -134,14 +197,62 @@ class _Mumps:
             raise ValueError(f"K is not symmetric (max |K - K^T| = {asym:.3g}); "
                              "the MUMPS backend factors symmetric matrices only")
         prefix = f"hybrid_mumps{next(_prefix_ids)}_"
-        self._ksp = self._factor(PETSc, self._A, prefix, ordering)
+        lib = _petsc_c() if schur_dofs is not None and len(schur_dofs) else None
+        self.schur_dofs = None
+        if lib is not None:
+            self.schur_dofs = np.unique(np.asarray(schur_dofs, np.int64))
+            if self.schur_dofs[0] < 0 or self.schur_dofs[-1] >= n:
+                raise ValueError(f"schur_dofs must lie in 0..{n - 1}")
+        self._ksp = self._factor(PETSc, self._A, prefix, ordering, self.schur_dofs, lib)
         self._F = self._ksp.getPC().getFactorMatrix()
         nnz = int(self._F.getMumpsInfog(29))
         self.nnz = nnz if nnz >= 0 else -nnz * 10 ** 6   # MUMPS: < 0 means millions
         self.ordering = int(self._F.getMumpsInfog(7))
+        self._schur = None if lib is None else self._schur_complement(lib)
+
+    def _schur_complement(self, lib) -> np.ndarray:
+        """The dense Schur complement K_ss - K_si K_ii^-1 K_is on ``schur_dofs``."""
+        S, status = ctypes.c_void_p(), ctypes.c_int()
+        _petsc_call(lib, "MatFactorCreateSchurComplement", ctypes.c_void_p(self._F.handle),
+                    ctypes.byref(S), ctypes.byref(status))
+        try:
+            itype = np.ctypeslib.as_ctypes_type(self._PETSc.IntType)
+            rows, cols = itype(), itype()
+            _petsc_call(lib, "MatGetSize", S, ctypes.byref(rows), ctypes.byref(cols))
+            if (rows.value, cols.value) != (len(self.schur_dofs),) * 2:
+                raise np.linalg.LinAlgError(
+                    f"MUMPS returned a {rows.value} x {cols.value} Schur complement for "
+                    f"{len(self.schur_dofs)} dofs")
+            ptr = ctypes.POINTER(ctypes.c_double)()
+            _petsc_call(lib, "MatDenseGetArrayRead", S, ctypes.byref(ptr))
+            # column-major (PETSc dense); symmetric, so the transpose is the same matrix
+            dense = np.ctypeslib.as_array(ptr, shape=(cols.value, rows.value)).copy()
+            _petsc_call(lib, "MatDenseRestoreArrayRead", S, ctypes.byref(ptr))
+        finally:
+            _petsc_call(lib, "MatDestroy", ctypes.byref(S))
+        return 0.5 * (dense + dense.T)
+
+    def flexibility(self, W: sp.spmatrix) -> np.ndarray:
+        """``W K^-1 W^T``; if ``W`` is supported on ``schur_dofs``, from the Schur complement
+        S_K on them: ``K^-1`` restricted to those dofs is ``S_K^-1``."""
+        W = sp.csc_matrix(W)
+        if self._schur is None:
+            return super().flexibility(W)
+        used = np.flatnonzero(np.diff(W.indptr))
+        if not np.isin(used, self.schur_dofs).all():
+            return super().flexibility(W)
+        try:
+            chol = sla.cho_factor(self._schur, lower=True)
+        except np.linalg.LinAlgError as exc:
+            raise np.linalg.LinAlgError(
+                "structure stiffness is not positive definite: its Schur complement on the "
+                f"contact dofs is not ({exc})") from exc
+        Ws = W[:, self.schur_dofs].toarray()
+        S = Ws @ sla.cho_solve(chol, Ws.T)
+        return 0.5 * (S + S.T)
 
     @staticmethod
-    def _factor(PETSc, A, prefix: str, ordering: int):
+    def _factor(PETSc, A, prefix: str, ordering: int, schur_dofs=None, lib=None):
         """KSP(preonly) + PC(Cholesky, MUMPS) set up (= factored), or LinAlgError."""
         # SYM=2 (symmetric, LDL^T): with SYM=1 (SPD) MUMPS ignores the null-pivot detection
         # and returns garbage for a floating structure; SYM=2 costs the same here.
@@ -168,6 +279,12 @@ class _Mumps:
             F = pc.getFactorMatrix()
             err = None
             try:
+                if schur_dofs is not None:
+                    index = PETSc.IS().createGeneral(schur_dofs.astype(PETSc.IntType),
+                                                     comm=PETSc.COMM_SELF)
+                    _petsc_call(lib, "MatFactorSetSchurIS", ctypes.c_void_p(F.handle),
+                                ctypes.c_void_p(index.handle))
+                    index.destroy()
                 ksp.setUp()
             except PETSc.Error as exc:
                 err = exc
@@ -280,10 +397,15 @@ def resolve_backend(backend: Backend | str = Backend.AUTO, size: int = AUTO_MUMP
     return backend
 
 
-def factorize(K: sp.spmatrix, backend: Backend | str = Backend.SUPERLU):
+def factorize(K: sp.spmatrix, backend: Backend | str = Backend.SUPERLU,
+              schur_dofs: np.ndarray | None = None):
     """Factor the symmetric positive definite ``K`` once with ``backend``.
+
+    ``schur_dofs``: the dofs that later ``flexibility(W)`` calls couple (the columns of
+    ``W`` with entries). MUMPS then also forms the Schur complement on them during the
+    factorization; SuperLU ignores them.
 
     Raises :class:`numpy.linalg.LinAlgError` if ``K`` is singular and ImportError if an
     explicitly requested optional backend is not installed.
     """
-    return _BACKENDS[resolve_backend(backend, K.shape[0])](K)
+    return _BACKENDS[resolve_backend(backend, K.shape[0])](K, schur_dofs)

@@ -15,6 +15,47 @@ import numpy as np
 __all__ = ["Mesh", "rectangle_mesh"]
 
 
+def _integer_row(row) -> bool:
+    try:
+        r = np.asarray(row)
+    except ValueError:
+        return False
+    return r.ndim == 1 and np.issubdtype(r.dtype, np.integer)
+
+
+def _blocks(cells) -> dict:
+    """``{node count: (cell ids, connectivity)}`` of a list of rows or a 2-D integer array;
+    ValueError naming the first bad cell."""
+    if isinstance(cells, np.ndarray) and cells.ndim != 2:
+        raise ValueError(f"cells must be rows of node indices, got an array of shape {cells.shape}")
+    if not len(cells):
+        raise ValueError("a mesh needs at least one cell")
+
+    def not_a_row(i):
+        return ValueError(f"cell {i} must be a row of integer node indices, got {cells[i]!r}")
+
+    try:
+        lengths = np.fromiter(map(len, cells), np.int64, count=len(cells))
+    except TypeError:
+        raise not_a_row(next(i for i, c in enumerate(cells) if np.ndim(c) != 1)) from None
+    for i in np.flatnonzero((lengths != 4) & (lengths != 5))[:1].tolist():
+        raise ValueError(f"cell {i} has {lengths[i]} nodes; cells need 4 or 5")
+    blocks = {}
+    for n in (4, 5):
+        ids = np.flatnonzero(lengths == n)
+        if not len(ids):
+            continue
+        rows = cells[ids] if isinstance(cells, np.ndarray) else [cells[i] for i in ids.tolist()]
+        try:
+            conn = np.asarray(rows)
+        except ValueError:   # ragged nesting inside a row
+            conn = np.zeros(0)
+        if conn.ndim != 2 or not np.issubdtype(conn.dtype, np.integer):
+            raise not_a_row(next(int(i) for i, r in zip(ids, rows) if not _integer_row(r)))
+        blocks[n] = (ids, conn.astype(np.int64, copy=False))
+    return blocks
+
+
 @dataclass(frozen=True, eq=False)
 class Mesh:
     """Nodes (N, 2) and cells; the cells are grouped by node count in ``blocks``.
@@ -33,24 +74,7 @@ class Mesh:
             raise ValueError(f"nodes must have shape (N, 2), got {nodes.shape}")
         if not np.isfinite(nodes).all():
             raise ValueError("nodes contain NaN or inf coordinates")
-        if isinstance(self.cells, np.ndarray) and self.cells.ndim != 2:
-            raise ValueError(f"cells must be rows of node indices, got an array of shape {self.cells.shape}")
-        rows = []
-        for i, c in enumerate(self.cells):
-            r = np.asarray(c)
-            if r.ndim != 1 or (r.size and not np.issubdtype(r.dtype, np.integer)):
-                raise ValueError(f"cell {i} must be a row of integer node indices, got {c!r}")
-            rows.append(r.astype(np.int64))
-        if not rows:
-            raise ValueError("a mesh needs at least one cell")
-        blocks = {}
-        for n in (4, 5):
-            ids = np.array([i for i, r in enumerate(rows) if len(r) == n], dtype=np.int64)
-            if len(ids):
-                blocks[n] = (ids, np.stack([rows[i] for i in ids]))
-        bad = [i for i, r in enumerate(rows) if len(r) not in (4, 5)]
-        if bad:
-            raise ValueError(f"cell {bad[0]} has {len(rows[bad[0]])} nodes; cells need 4 or 5")
+        blocks = _blocks(self.cells)
         for n, (ids, conn) in blocks.items():
             if conn.min() < 0 or conn.max() >= len(nodes):
                 e = int(ids[np.flatnonzero((conn < 0).any(1) | (conn >= len(nodes)).any(1))[0]])
@@ -71,7 +95,6 @@ class Mesh:
                 raise ValueError(f"5-node cell {int(ids[np.flatnonzero(bad)[0]])}: node 4 must lie "
                                  "on the straight edge between nodes 0 and 1")
         object.__setattr__(self, "nodes", nodes)
-        object.__setattr__(self, "cells", rows)
         object.__setattr__(self, "blocks", blocks)
         nodes.setflags(write=False)
 

@@ -75,28 +75,49 @@ class PunchMesh:
         return self.mesh.nodes[self.pairs[:, 1], 0]
 
 
-def _mirror(nodes: np.ndarray, cells: list, on_axis: np.ndarray):
+def _rows(cells: np.ndarray) -> list:
+    """Rows of a (k, 5) connectivity whose 4-node cells have -1 in the last column."""
+    return [r[:4] if r[4] < 0 else r for r in cells.tolist()]
+
+
+def _mirror(nodes: np.ndarray, cells: np.ndarray, on_axis: np.ndarray):
     """Reflect a half mesh about x = 0, sharing the nodes on the axis.
 
-    Returns (all nodes, all cells, map old node -> mirrored node). Reversing the corner
-    order keeps the cells counter-clockwise and a 5-node cell's edge 0-1 in place.
+    ``cells``: (k, 5), -1 in the last column of 4-node cells. Returns (all nodes, all
+    cells, map old node -> mirrored node). Reversing the corner order keeps the cells
+    counter-clockwise and a 5-node cell's edge 0-1 in place.
     """
     n = len(nodes)
-    image = np.full(n, -1, np.int64)
+    image = np.full(n + 1, -1, np.int64)    # image[-1] = -1 keeps the padding
     image[on_axis] = on_axis
     off = np.setdiff1d(np.arange(n), on_axis)
     image[off] = n + np.arange(len(off))
     new_nodes = np.concatenate([nodes, nodes[off] * np.array([-1.0, 1.0])])
-    mirrored = [[image[c[1]], image[c[0]], image[c[3]], image[c[2]]] + ([image[c[4]]] if len(c) == 5 else [])
-                for c in cells]
-    return new_nodes, list(cells) + mirrored, image
+    mirrored = image[cells[:, [1, 0, 3, 2, 4]]]
+    return new_nodes, np.concatenate([cells, mirrored]), image[:n]
+
+
+def _merged_columns(widths: np.ndarray, h: float) -> np.ndarray:
+    """Columns i whose right neighbour i + 1 is merged into them under a layer of height
+    ``h``: both narrower than h / _ASPECT and within a factor 2 of each other, paired
+    greedily from the left (in a run of mergeable pairs i, i+1, ... every other one)."""
+    lo = np.minimum(widths[:-1], widths[1:])
+    hi = np.maximum(widths[:-1], widths[1:])
+    ok = (hi < h / _ASPECT) & (hi <= 2.0 * lo * (1 + 1e-9))
+    idx = np.flatnonzero(ok)
+    if not len(idx):
+        return idx
+    run_start = np.r_[True, np.diff(idx) > 1]
+    start_of = idx[run_start][np.cumsum(run_start) - 1]
+    return idx[(idx - start_of) % 2 == 0]
 
 
 def _layers(xs: np.ndarray, heights: np.ndarray, direction: int, node0: int):
     """Cells and nodes of one body built layer by layer from the surface grid ``xs`` at y=0.
 
-    ``direction`` is +1 (punch, upward) or -1 (block, downward). Returns (nodes, cells,
-    surface node ids, last-layer node ids, left-edge ids, right-edge ids).
+    ``direction`` is +1 (punch, upward) or -1 (block, downward). Returns (nodes, cells
+    (k, 5) with -1 in the last column of 4-node cells, surface node ids, last-layer node
+    ids, left-edge ids, right-edge ids).
     """
     nodes = [np.column_stack([xs, np.zeros_like(xs)])]
     ids = node0 + np.arange(len(xs))
@@ -108,39 +129,29 @@ def _layers(xs: np.ndarray, heights: np.ndarray, direction: int, node0: int):
     cells = []
     for h in heights:
         y_new = y + direction * h
-        widths = np.diff(cur_x)
         keep = np.ones(len(cur_x), bool)
-        i = 0
-        while i < len(widths) - 1:
-            lo, hi = sorted(widths[i:i + 2])
-            if hi < h / _ASPECT and hi <= 2.0 * lo * (1 + 1e-9):
-                keep[i + 1] = False
-                i += 2
-            else:
-                i += 1
+        keep[_merged_columns(np.diff(cur_x), h) + 1] = False
         new_x = cur_x[keep]
         new_ids = nxt + np.arange(len(new_x))
         nxt += len(new_x)
         nodes.append(np.column_stack([new_x, np.full(len(new_x), y_new)]))
         old_pos = np.flatnonzero(keep)
-        for k in range(len(new_x) - 1):
-            a, b = old_pos[k], old_pos[k + 1]
-            top_a, top_b = cur_ids[a], cur_ids[b]
-            new_a, new_b = new_ids[k], new_ids[k + 1]
-            if direction < 0:  # block: old layer on top
-                if b - a == 1:
-                    cells.append([new_a, new_b, top_b, top_a])
-                else:
-                    cells.append([top_b, top_a, new_a, new_b, cur_ids[a + 1]])
-            else:  # punch: old layer at the bottom
-                if b - a == 1:
-                    cells.append([top_a, top_b, new_b, new_a])
-                else:
-                    cells.append([top_a, top_b, new_b, new_a, cur_ids[a + 1]])
+        a, b = old_pos[:-1], old_pos[1:]
+        top_a, top_b = cur_ids[a], cur_ids[b]
+        new_a, new_b = new_ids[:-1], new_ids[1:]
+        mid = np.where(b - a == 1, -1, cur_ids[np.minimum(a + 1, len(cur_ids) - 1)])
+        if direction < 0:   # block: old layer on top; a 5-node cell's edge 0-1 is the old one
+            layer = np.where((mid < 0)[:, None],
+                             np.column_stack([new_a, new_b, top_b, top_a, mid]),
+                             np.column_stack([top_b, top_a, new_a, new_b, mid]))
+        else:               # punch: old layer at the bottom
+            layer = np.column_stack([top_a, top_b, new_b, new_a, mid])
+        cells.append(layer)
         cur_x, cur_ids, y = new_x, new_ids, y_new
         left.append(cur_ids[0])
         right.append(cur_ids[-1])
-    return np.concatenate(nodes), cells, surface, cur_ids, np.array(left), np.array(right)
+    return (np.concatenate(nodes), np.concatenate(cells), surface, cur_ids, np.array(left),
+            np.array(right))
 
 
 def build_punch_mesh(case: PunchCase) -> PunchMesh:
@@ -161,17 +172,17 @@ def build_punch_mesh(case: PunchCase) -> PunchMesh:
     pn, pc, p_surf, p_top, p_left, _ = _layers(xs_punch, h_punch, +1, 0)
     bn, bc, b_surf, b_bot, b_left, b_right = _layers(xs_block, h_block, -1, len(pn))
     nodes = np.concatenate([pn, bn])
-    cells = pc + bc
+    cells = np.concatenate([pc, bc])
     body = np.concatenate([np.zeros(len(pc), np.int8), np.ones(len(bc), np.int8)])
     pairs = np.column_stack([p_surf, b_surf[: len(p_surf)]])
     axis = np.concatenate([p_left, b_left])
     if not case.full_model:
-        return PunchMesh(Mesh(nodes, cells), body, pairs, p_top, b_bot, b_right, axis,
+        return PunchMesh(Mesh(nodes, _rows(cells)), body, pairs, p_top, b_bot, b_right, axis,
                          np.zeros(0, np.int64), False)
     nodes, cells, image = _mirror(nodes, cells, axis)
     pairs = np.concatenate([image[pairs[:0:-1]], pairs])
     top = np.unique(np.concatenate([p_top, image[p_top]]))
-    return PunchMesh(Mesh(nodes, cells), np.concatenate([body, body]), pairs, top,
+    return PunchMesh(Mesh(nodes, _rows(cells)), np.concatenate([body, body]), pairs, top,
                      np.unique(np.concatenate([b_bot, image[b_bot]])),
                      np.concatenate([b_right, image[b_right]]), np.zeros(0, np.int64),
                      p_left[-1:], True)

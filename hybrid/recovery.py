@@ -44,29 +44,45 @@ def _inverse_bilinear(Q: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndar
     return xi, ok
 
 
+#: Points located together: their bounding box selects the candidate cells.
+_POINT_CHUNK = 64
+
+
 def locate(mesh, points: np.ndarray, cell_mask: np.ndarray | None = None):
     """All (point index, cell id, natural coordinates) with the point inside the cell.
 
     ``cell_mask`` (ncells,) restricts the search. Points on shared edges are listed once per
-    cell that contains them.
+    cell that contains them. Points are taken in chunks of neighbours (sorted by x, y);
+    only cells whose bounding box meets the chunk's are tested.
     """
     points = np.atleast_2d(np.asarray(points, float))
-    hits_p, hits_c, hits_xi = [], [], []
+    order = np.lexsort((points[:, 1], points[:, 0]))
+    pieces = []
     for ids, Q, off, scale in _pieces(mesh):
         if cell_mask is not None:
             keep = cell_mask[ids]
             ids, Q = ids[keep], Q[keep]
         lo, hi = Q.min(1), Q.max(1)
         pad = 1e-9 * (hi - lo).max(1, keepdims=True)
-        inside = ((points[:, None, :] >= lo[None] - pad) & (points[:, None, :] <= hi[None] + pad)).all(2)
-        pi, ci = np.nonzero(inside)
-        if not len(pi):
-            continue
-        xi, ok = _inverse_bilinear(Q[ci], points[pi])
-        xi[:, 0] = off + scale * xi[:, 0]
-        hits_p.append(pi[ok])
-        hits_c.append(ids[ci[ok]])
-        hits_xi.append(np.clip(xi[ok], -1.0, 1.0))
+        pieces.append((ids, Q, off, scale, lo - pad, hi + pad))
+    hits_p, hits_c, hits_xi = [], [], []
+    for start in range(0, len(points), _POINT_CHUNK):
+        sel = order[start:start + _POINT_CHUNK]
+        pts = points[sel]
+        p_lo, p_hi = pts.min(0), pts.max(0)
+        for ids, Q, off, scale, lo, hi in pieces:
+            near = np.flatnonzero(((lo <= p_hi) & (hi >= p_lo)).all(1))
+            inside = ((pts[:, None, :] >= lo[near][None]) &
+                      (pts[:, None, :] <= hi[near][None])).all(2)
+            pi, ci = np.nonzero(inside)
+            if not len(pi):
+                continue
+            ci = near[ci]
+            xi, ok = _inverse_bilinear(Q[ci], pts[pi])
+            xi[:, 0] = off + scale * xi[:, 0]
+            hits_p.append(sel[pi[ok]])
+            hits_c.append(ids[ci[ok]])
+            hits_xi.append(np.clip(xi[ok], -1.0, 1.0))
     if not hits_p:
         return np.zeros(0, int), np.zeros(0, int), np.zeros((0, 2))
     return np.concatenate(hits_p), np.concatenate(hits_c), np.concatenate(hits_xi)

@@ -17,8 +17,6 @@ from .results import PunchResult
 
 __all__ = ["solve_punch"]
 
-_CHUNK = 128
-
 
 class _Timer:
     def __init__(self):
@@ -29,16 +27,6 @@ class _Timer:
         now = time.perf_counter()
         self.times[name] = self.times.get(name, 0.0) + now - self._t
         self._t = now
-
-
-def _flexibility(lu, W: sp.csr_matrix) -> np.ndarray:
-    """The contact flexibility ``W K^-1 W^T`` (2m, 2m), solving in chunks of columns so that
-    memory stays at n x _CHUNK."""
-    WT = sp.csc_matrix(W.T)
-    S = np.empty((W.shape[0], W.shape[0]))
-    for j in range(0, W.shape[0], _CHUNK):
-        S[:, j:j + _CHUNK] = W @ lu.solve(WT[:, j:j + _CHUNK].toarray())
-    return 0.5 * (S + S.T)
 
 
 def _loaded_width(case: PunchCase, pm) -> float:
@@ -56,7 +44,7 @@ def solve_punch(case: PunchCase) -> PunchResult:
     pm = build_punch_mesh(case)
     mesh = pm.mesh
     timer.lap("mesh")
-    materials = [case.punch if b == 0 else case.block for b in pm.body]
+    materials = np.array([case.punch, case.block], dtype=object)[pm.body]
     asm = assemble(mesh, materials, case.mesh.element.value)
     timer.lap("assembly")
 
@@ -74,9 +62,6 @@ def solve_punch(case: PunchCase) -> PunchResult:
     Kff = K[free][:, free]
     Kfm = np.asarray(K[free][:, top_y].sum(axis=1)).ravel()
     Kmm = float(K[top_y][:, top_y].sum())
-    lu = factorize(Kff, case.solver.backend)
-    timer.lap("factorization")
-
     m = len(pm.pairs)
     a_nodes, b_nodes = pm.pairs[:, 0], pm.pairs[:, 1]
     rows, cols, vals = [], [], []
@@ -90,7 +75,9 @@ def solve_punch(case: PunchCase) -> PunchResult:
     W = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                       shape=(2 * m, len(free)))
     frozen = np.asarray(W[m:].getnnz(axis=1) == 0)
-    S = _flexibility(lu, W)
+    lu = factorize(Kff, case.solver.backend, schur_dofs=np.unique(W.indices))
+    timer.lap("factorization")
+    S = lu.flexibility(W)
     z = lu.solve(Kfm)
     a_s = W @ z
     k = Kmm - Kfm @ z
@@ -136,4 +123,5 @@ def solve_punch(case: PunchCase) -> PunchResult:
                               "cells": mesh.ncells, "transition_cells": len(mesh.blocks.get(5, [()])[0]),
                               "increments": sol.increments, "iterations": sol.iterations,
                               "factor_nnz": lu.nnz, "backend": lu.backend.value,
+                              "schur_complement": lu.schur_dofs is not None,
                               "contact_condition": float(eig[-1] / eig[0])})

@@ -363,6 +363,10 @@ def test_bad_element_geometry_names_the_element(element, defect):
     pytest.param(SQUARE, np.array([0, 1, 2, 3]), "cell", id="cells-1d-array"),
     pytest.param(SQUARE, [], "at least one cell", id="no-cells"),
     pytest.param(SQUARE, [[0, 1, 2]], "cell 0 has 3 nodes", id="3-node-cell"),
+    pytest.param(SQUARE, [[0, 1, 2, 3], [0, 1, 2, 3.0]], "cell 1 must be a row of integer",
+                 id="float-index"),
+    pytest.param(SQUARE, [[0, 1, 2, 3], 7], "cell 1 must be a row of integer", id="scalar-cell"),
+    pytest.param(SQUARE, [[0, 1, [2], 3]], "cell 0 must be a row of integer", id="nested-row"),
     pytest.param(SQUARE + [(0.5, 0.0)], [[0, 1, 2, 3, 4], [0, 1, 2, 5]],
                  r"cell 1 refers to a node outside 0\.\.4", id="index-too-large"),
     pytest.param(SQUARE, [[0, 1, 2, -1]], r"cell 0 refers to a node outside",
@@ -376,3 +380,28 @@ def test_bad_element_geometry_names_the_element(element, defect):
 def test_mesh_validation(nodes, cells, message):
     with pytest.raises(ValueError, match=message):
         Mesh(nodes, cells)
+
+
+@pytest.mark.parametrize("element", [PS4, PS5, Q4, Q5], ids=lambda e: e.name)
+def test_chunked_element_matrices_equal_one_block(element, monkeypatch):
+    # element_matrices works in chunks of ELEMENT_CHUNK cells; the matrices of a cell do not
+    # depend on its chunk (each is its own small batched product): equal to 4 ulp of the
+    # largest entry (the batched BLAS kernels may block a product differently).
+    rng = np.random.default_rng(5)
+    corners = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    X = corners[None] + rng.uniform(-0.1, 0.1, (23, 4, 2))
+    if element.nnodes == 5:
+        X = np.concatenate([X, 0.5 * (X[:, :1] + X[:, 1:2])], axis=1)
+    C = ORTHO.compliance
+    one = hybrid.elements.element_matrices(element, X, C)
+    monkeypatch.setattr(hybrid.elements, "ELEMENT_CHUNK", 5)
+    chunked = hybrid.elements.element_matrices(element, X, C)
+    for a, b in ((one.K, chunked.K), (one.recovery, chunked.recovery), (one.J0, chunked.J0)):
+        if a is None:
+            assert b is None
+            continue
+        np.testing.assert_allclose(b, a, rtol=0, atol=4 * EPS * abs(a).max())
+    # a bad cell in a later chunk is still named by its index in the whole block
+    X[17] = X[17][::-1]
+    with pytest.raises(ValueError, match=r"\(cell 17\) is inverted"):
+        hybrid.elements.element_matrices(element, X, C)

@@ -136,3 +136,54 @@ def test_import_and_auto_without_petsc4py():
             "assert r.stats['factor_nnz'] > 0\nprint('ok')\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+
+
+def contact_like_coupling(K, k=12, seed=3):
+    """A sparse (2k, n) W whose rows are differences of a few dofs (like the contact gaps)."""
+    n = K.shape[0]
+    rng = np.random.default_rng(seed)
+    a, b = rng.choice(n, (2, 2 * k), replace=False)
+    rows = np.r_[np.arange(2 * k), np.arange(2 * k)]
+    return sp.csr_matrix((np.r_[np.ones(2 * k), -np.ones(2 * k)], (rows, np.r_[a, b])),
+                         shape=(2 * k, n))
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("declared", ["schur", "none", "too-few"])
+def test_flexibility_matches_dense_inverse(backend, declared):
+    # W K^-1 W^T from the Schur complement (MUMPS with schur_dofs covering W), from chunked
+    # solves (no schur_dofs, or schur_dofs that miss some of W's columns: the fallback),
+    # against the dense inverse. Both are backward stable: cond(K) eps relative, x10.
+    K = supported_stiffness()
+    W = contact_like_coupling(K)
+    support = np.unique(W.indices)
+    schur = {"schur": support, "none": None, "too-few": support[:-1]}[declared]
+    lu = factorize(K, backend, schur_dofs=schur)
+    uses_schur = backend is Backend.MUMPS and declared != "none"
+    assert (lu.schur_dofs is not None) == uses_schur
+    ref = (W @ np.linalg.inv(K.toarray()) @ W.T.toarray())
+    S = lu.flexibility(W)
+    np.testing.assert_allclose(S, ref, rtol=0, atol=tolerance(K) * abs(ref).max())
+    np.testing.assert_array_equal(S, S.T)
+    # the full solve still works after a Schur-complement factorization
+    b = np.random.default_rng(1).standard_normal(K.shape[0])
+    np.testing.assert_allclose(K @ lu.solve(b), b, rtol=0, atol=tolerance(K) * abs(b).max())
+
+
+@needs_mumps
+def test_solve_punch_uses_the_schur_complement():
+    # Same case through MUMPS with the Schur complement and through SuperLU's solves: the
+    # condensed contact matrices agree to cond(K) eps (~1e-10), so P and the pair states do.
+    case = hybrid.paper_case("T2-07", mesh={"level": 2})
+    ref = hybrid.solve_punch(case.with_(solver={"backend": "superlu"}))
+    res = hybrid.solve_punch(case.with_(solver={"backend": "mumps"}))
+    assert res.stats["schur_complement"] and not ref.stats["schur_complement"]
+    assert list(res.pair_states) == list(ref.pair_states)
+    assert res.P == pytest.approx(ref.P, rel=1e-8)
+
+
+@needs_mumps
+def test_schur_dofs_out_of_range():
+    K = supported_stiffness()
+    with pytest.raises(ValueError, match="schur_dofs must lie in"):
+        factorize(K, Backend.MUMPS, schur_dofs=[0, K.shape[0]])

@@ -9,6 +9,8 @@ from hybrid.theory import hertz_half_width, rigid_flat_punch_pressure
 from hybrid.cli import load_case_file, main
 from hybrid.contact import line_matrix
 
+EPS = np.finfo(float).eps
+
 RIGID = hybrid.Material.isotropic(30000.0, 0.3)  # 1000x the block: the rigid-punch limit
 # Linear problems solved with one LU factorization of a ~3000-dof SPD system: the results
 # agree to ~1e-13 relative; 1e-9 leaves room for condition numbers up to ~1e6.
@@ -138,6 +140,21 @@ def test_stress_at_points_and_outside():
     assert s.shape == (2, 3) and np.isfinite(s).all()
     with pytest.raises(ValueError, match="outside"):
         res.stress_at([[100.0, -1.0]])
+
+
+def test_point_location_is_independent_of_batching():
+    # 300 scattered points in both bodies, located together (in chunks of neighbours) and
+    # one at a time: the same cells, hence the same stresses up to the averaging order of
+    # points on shared edges (a few ulp of the largest stress).
+    res = hybrid.solve_punch(hybrid.paper_case("T2-09"))
+    rng = np.random.default_rng(4)
+    pts = np.column_stack([rng.uniform(0.0, 8.0, 300), rng.uniform(-8.0, 2.0, 300)])
+    pts[pts[:, 1] > 0, 0] /= 8.0             # the punch covers 0 <= x <= w = 1
+    pts[::7, 1] = 0.0                       # on the contact line: two bodies' cells meet
+    pts[::11, 0] = 1.0                      # on the column line below the punch edge
+    together = res.stress_at(pts)
+    alone = np.concatenate([res.stress_at(p[None]) for p in pts])
+    np.testing.assert_allclose(together, alone, rtol=0, atol=8 * EPS * abs(alone).max())
 
 
 def test_json_and_vtu(tmp_path):
