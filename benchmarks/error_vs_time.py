@@ -14,8 +14,11 @@ Two cases, a ladder of meshes per method, wall time of each solve (mesh to recov
   (x/w, y/w) = (1, -0.04687) just below the punch edge, and the total load for the given
   indentation.
 
-Writes ``error_vs_time.csv`` and ``error_vs_time.png`` and prints the observed rates and,
-at equal contact-pressure error, the time ratio of FEniCSx P1 to hybrid.
+Writes ``error_vs_time.csv`` (with each solve's time split in ``phases``: hybrid's mesh,
+assembly, factorization, condensation, contact, recovery; FEniCSx's mesh, setup = forms,
+JIT and assembly set-up, solve = the Newton load steps, post) and ``error_vs_time.png``,
+and prints the observed rates and, at equal contact-pressure error, the time ratio of
+FEniCSx P1 to hybrid.
 """
 from __future__ import annotations
 
@@ -45,19 +48,24 @@ def _pressure_points(case) -> np.ndarray:
 
 
 def _run(method: str, case, level: int):
-    """(wall time, surface x, sigma_y/sigma_AV, tau at POINT / sigma_AV, load) of one solve."""
+    """(wall time, phases, surface x, sigma_y/sigma_AV, tau at POINT / sigma_AV, load) of one
+    solve; phases: "name seconds; ..." of the solver's own timers."""
     t0 = time.perf_counter()
     if method.startswith("hybrid"):
         element = "q4" if method.endswith("q4") else "ps4"
         res = hybrid.solve_punch(case.with_(mesh={"level": level, "element": element}))
         load = res.P
+        phases = res.stats["times"]
     else:
         import verification
         res = verification.solve_punch(case, degree=int(method[-1]), level=level)
         load = -res.reaction
+        phases = {k[5:]: res.stats[k] for k in ("time_mesh", "time_setup", "time_solve",
+                                                "time_post")}
     wall = time.perf_counter() - t0
     tau = res.stress_at(POINT)[0, 2] / res.sigma_av
-    return wall, res.surface.x, res.surface.sigma_y, tau, load
+    split = "; ".join(f"{k} {v:.3g}" for k, v in phases.items())
+    return wall, split, res.surface.x, res.surface.sigma_y, tau, load
 
 
 def _richardson(values: list[np.ndarray]) -> tuple[np.ndarray, float]:
@@ -80,27 +88,31 @@ def main(argv=None) -> None:
     if not args.no_fenics:
         methods.update({"fenics-p1": args.fenics_levels, "fenics-p2": args.fenics_levels[:-1]})
 
+    hybrid.linalg.available_backends()   # one-off petsc4py/MPI import outside the timings
     rows = []
     for cname, case in _cases().items():
         xp = _pressure_points(case)
         runs = {}
         for method, levels in methods.items():
+            if method.startswith("fenics"):   # JIT-compile the forms outside the timings
+                _run(method, case, min(levels))
             for level in levels:
-                wall, x, sy, tau, load = _run(method, case, level)
-                runs[method, level] = (wall, np.interp(xp, x, sy), tau, load)
+                wall, split, x, sy, tau, load = _run(method, case, level)
+                runs[method, level] = (wall, split, np.interp(xp, x, sy), tau, load)
                 print(f"{cname:12s} {method:10s} level {level}: {wall:8.2f} s", flush=True)
         fine = [runs["hybrid-ps4", lv] for lv in args.hybrid_levels[-3:]]
         if cname == "frictionless":
             ref_p = 2.0 / (np.pi * np.sqrt(1.0 - xp ** 2))
             order = {}
         else:
-            ref_p, p_p = _richardson([r[1] for r in fine])
-            ref_tau, p_tau = _richardson([np.array([r[2]]) for r in fine])
-            ref_load, p_load = _richardson([np.array([r[3]]) for r in fine])
+            ref_p, p_p = _richardson([r[2] for r in fine])
+            ref_tau, p_tau = _richardson([np.array([r[3]]) for r in fine])
+            ref_load, p_load = _richardson([np.array([r[4]]) for r in fine])
             order = {"pressure": p_p, "tau": p_tau, "load": p_load}
             print(f"Richardson orders (hybrid ps4, finest three): {order}")
-        for (method, level), (wall, p, tau, load) in runs.items():
+        for (method, level), (wall, split, p, tau, load) in runs.items():
             row = {"case": cname, "method": method, "level": level, "time_s": wall,
+                   "phases": split,
                    "pressure_error": float(np.abs(p / ref_p - 1).max())}
             if cname == "frictional":
                 row["tau_error"] = float(abs(tau / ref_tau[0] - 1))
@@ -108,7 +120,8 @@ def main(argv=None) -> None:
             rows.append(row)
 
     args.out.mkdir(parents=True, exist_ok=True)
-    keys = ["case", "method", "level", "time_s", "pressure_error", "tau_error", "load_error"]
+    keys = ["case", "method", "level", "time_s", "pressure_error", "tau_error", "load_error",
+            "phases"]
     with open(args.out / "error_vs_time.csv", "w", newline="") as fh:
         wr = csv.DictWriter(fh, keys)
         wr.writeheader()

@@ -7,7 +7,8 @@ Layers, in the order data flows: :mod:`~hybrid.materials`, :mod:`~hybrid.mesh` a
 :mod:`~hybrid.punch_mesh`, :mod:`~hybrid.elements`, :mod:`~hybrid.assembly`,
 :mod:`~hybrid.linalg`, :mod:`~hybrid.contact`, :mod:`~hybrid.recovery`,
 :mod:`~hybrid.results`; :mod:`~hybrid.solver` runs them for a :class:`PunchCase`,
-:mod:`~hybrid.cli` from the command line, :mod:`~hybrid.theory` has the closed forms.
+:mod:`~hybrid.cli` from the command line, :mod:`~hybrid.theory` has the closed forms and
+:mod:`~hybrid.stability` the extreme-case catalogue and the soundness diagnostics.
 """
 from .assembly import assemble, assemble_stiffness, edge_load, element_stresses, solve_linear
 from .case import (ContactAlgorithm, Control, ElementFamily, Geometry, Load, MeshSpec, Model,

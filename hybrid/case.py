@@ -191,6 +191,8 @@ class SolverOptions:
     ``max_inner``: bound on stick/slide (or active-set) iterations per step.
     ``tol``: relative tolerance of the Coulomb and contact conditions.
     ``backend``: sparse direct solver of the one factorization (:class:`hybrid.linalg.Backend`).
+    ``condition_estimate``: also estimate the 1-norm condition number of the structure
+    stiffness on the free dofs (a few extra solves; ``stats["stiffness_condition"]``).
     """
 
     algorithm: ContactAlgorithm = ContactAlgorithm.INCREMENTAL
@@ -199,9 +201,12 @@ class SolverOptions:
     max_inner: int = 200
     tol: float = 1e-9
     backend: Backend = Backend.AUTO
+    condition_estimate: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "algorithm", ContactAlgorithm(self.algorithm))
+        _check(isinstance(self.condition_estimate, bool),
+               f"condition_estimate must be true or false, got {self.condition_estimate!r}")
         object.__setattr__(self, "backend", Backend(self.backend))
         for name in ("steps", "max_increments", "max_inner"):
             v = getattr(self, name)

@@ -32,7 +32,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["Backend", "available_backends", "factorize", "resolve_backend"]
+__all__ = ["Backend", "available_backends", "condition_estimate", "factorize", "resolve_backend"]
 
 
 class Backend(str, Enum):
@@ -380,10 +380,11 @@ def available_backends() -> list[Backend]:
     return [b for b, probe in _PROBES.items() if probe()]
 
 
-#: ``AUTO`` uses MUMPS from this many unknowns on: below it SuperLU is faster than starting
-#: PETSc (~0.4 s once per process; SuperLU factors 11k dofs in 0.09 s, MUMPS 45k in 0.3 s
-#: against SuperLU's 0.5 s).
-AUTO_MUMPS_SIZE = 30_000
+#: ``AUTO`` uses MUMPS from this many unknowns on: below it SuperLU is about as fast and
+#: needs no PETSc start-up (~0.4 s once per process). Frictional T2-07 without start-up
+#: (benchmarks/results/punch_timing.csv): 3k dofs 0.04 s SuperLU / 0.03 s MUMPS, 11k 0.24
+#: / 0.08 s, 45k 1.7 / 0.31 s.
+AUTO_MUMPS_SIZE = 10_000
 
 
 def resolve_backend(backend: Backend | str = Backend.AUTO, size: int = AUTO_MUMPS_SIZE) -> Backend:
@@ -409,3 +410,13 @@ def factorize(K: sp.spmatrix, backend: Backend | str = Backend.SUPERLU,
     explicitly requested optional backend is not installed.
     """
     return _BACKENDS[resolve_backend(backend, K.shape[0])](K, schur_dofs)
+
+
+def condition_estimate(K: sp.spmatrix, factor) -> float:
+    """1-norm condition number estimate ``||K||_1 ||K^-1||_1`` of the SPD ``K`` from its
+    ``factor`` (Higham-Tisseur block estimator, scipy's ``onenormest``: a few solves; the
+    estimate is a lower bound, in practice within a factor ~3 of the true value)."""
+    n = K.shape[0]
+    inverse = spla.LinearOperator((n, n), matvec=factor.solve, rmatvec=factor.solve,
+                                  matmat=factor.solve, dtype=float)
+    return float(abs(K).sum(axis=0).max() * spla.onenormest(inverse))

@@ -10,7 +10,7 @@ import scipy.sparse as sp
 
 from .assembly import assemble
 from .case import ContactAlgorithm, Control, PunchCase
-from .linalg import factorize
+from .linalg import condition_estimate, factorize
 from .contact import CondensedContact, ConvergenceError, line_matrix, solve_active_set, solve_incremental
 from .punch_mesh import build_punch_mesh
 from .results import PunchResult
@@ -77,6 +77,10 @@ def solve_punch(case: PunchCase) -> PunchResult:
     frozen = np.asarray(W[m:].getnnz(axis=1) == 0)
     lu = factorize(Kff, case.solver.backend, schur_dofs=np.unique(W.indices))
     timer.lap("factorization")
+    extra = {}
+    if case.solver.condition_estimate:
+        extra["stiffness_condition"] = condition_estimate(Kff, lu)
+        timer.lap("condition estimate")
     S = lu.flexibility(W)
     z = lu.solve(Kfm)
     a_s = W @ z
@@ -124,4 +128,4 @@ def solve_punch(case: PunchCase) -> PunchResult:
                               "increments": sol.increments, "iterations": sol.iterations,
                               "factor_nnz": lu.nnz, "backend": lu.backend.value,
                               "schur_complement": lu.schur_dofs is not None,
-                              "contact_condition": float(eig[-1] / eig[0])})
+                              "contact_condition": float(eig[-1] / eig[0]), **extra})

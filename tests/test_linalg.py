@@ -187,3 +187,22 @@ def test_schur_dofs_out_of_range():
     K = supported_stiffness()
     with pytest.raises(ValueError, match="schur_dofs must lie in"):
         factorize(K, Backend.MUMPS, schur_dofs=[0, K.shape[0]])
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_condition_estimate_brackets_the_exact_value(backend):
+    # onenormest is a lower bound on ||K^-1||_1 and, on these matrices, within a factor 3
+    # of it (Higham & Tisseur 2000 report underestimates by more than 3 as rare).
+    K = supported_stiffness(10)
+    exact = np.linalg.cond(K.toarray(), 1)
+    est = linalg.condition_estimate(K, factorize(K, backend))
+    assert exact / 3 <= est <= exact * (1 + 1e-10)
+
+
+def test_solver_reports_the_stiffness_condition_on_request():
+    case = hybrid.paper_case("T2-07", mesh={"level": 0})
+    assert "stiffness_condition" not in hybrid.solve_punch(case).stats
+    res = hybrid.solve_punch(case.with_(solver={"condition_estimate": True}))
+    assert 1e2 < res.stats["stiffness_condition"] < 1e12
+    with pytest.raises(ValueError, match="condition_estimate must be true or false"):
+        case.with_(solver={"condition_estimate": "yes"})

@@ -1,84 +1,69 @@
-"""Stiff and extreme cases (reduced CI set of the stability suite): each must give a finite,
-equilibrated, converged answer, or a clear error."""
+"""Stiff and extreme cases: the catalogue ``hybrid.stability.scenarios()`` on the default
+mesh (``benchmarks/stability_report.py`` runs it over a mesh ladder). Each must give a
+finite, equilibrated, converged answer, or a clear error."""
 import math
 
 import numpy as np
 import pytest
 
 import hybrid
-from hybrid.contact import line_matrix
-from hybrid.theory import rigid_flat_punch_pressure
+from hybrid.stability import Reference, diagnose, scenarios
 
-RIGID = hybrid.Material.isotropic(30000.0, 0.3)
-
-
-def check_sound(res):
-    """Finite, a contact system far from singular, and contact tractions that carry the load
-    (equilibrium to round-off: the normalized pressure integrates to the loaded width in
-    units of w, 1 for the half and 2 for the full model)."""
-    assert np.isfinite(res.u).all() and math.isfinite(res.sigma_av)
-    assert res.stats["contact_condition"] < 1e12
-    total = (line_matrix(res.tractions["x"]) @ res.tractions["t_n"]).sum()
-    np.testing.assert_allclose(total, 2.0 if res.punch_mesh.full else 1.0, rtol=1e-9)
+SCENARIOS = {s.id: s for s in scenarios()}
+# Pressure error against the rigid flat punch (x/w <= 0.8) allowed on the default mesh
+# (level 1): the mesh error there is 0.3 % (rigid-limit check, test_punch.py) plus the
+# finite-block error 0.1 %; measured 0.17 % (ps4 block), 0.29 % (punch), 0.28 % (soft
+# block). 1 % keeps a factor 3 and still fails a locking element by two orders.
+RIGID_TOL = 0.01
 
 
-@pytest.mark.parametrize("body", ["block", "punch"])
-def test_nearly_incompressible_does_not_lock(body):
-    # nu = 0.4999. A rigid punch on an incompressible block: the frictionless pressure does
-    # not depend on nu; ps4 stays within 2 % of the analytic curve (measured 0.2 %), q4 locks
-    # (error > 100 %). A stiff incompressible punch on steel still acts as a rigid punch.
-    if body == "block":
-        case = hybrid.PunchCase(block=hybrid.Material.isotropic(30.0, 0.4999), punch=RIGID)
-    else:
-        case = hybrid.PunchCase(block=hybrid.STEEL, punch=hybrid.Material.isotropic(3e4, 0.4999))
-    errors = {}
-    for element in ("ps4", "q4"):
-        res = hybrid.solve_punch(case.with_(mesh={"element": element}))
-        check_sound(res)
-        away = res.surface.x <= 0.8
-        ref = rigid_flat_punch_pressure(res.surface.x[away])
-        errors[element] = np.abs(res.surface.sigma_y[away] / ref - 1).max()
-    assert errors["ps4"] < 0.02
-    if body == "block":
-        assert errors["q4"] > 0.5
+@pytest.mark.parametrize("scenario", list(SCENARIOS.values()), ids=list(SCENARIOS))
+def test_scenario_is_sound(scenario):
+    # Every extreme case: finite; the normalized contact pressure integrates to the loaded
+    # width to 1e-9 (round-off of a ~1e6-conditioned contact system is ~1e-10; measured
+    # <= 1.2e-11); contact condition < 1e12; the structure stiffness estimate < 1e14
+    # (measured <= 3.5e11: a stiff nearly incompressible punch); and within RIGID_TOL of
+    # the rigid-punch curve where that applies, except for the displacement element q4,
+    # which must be seen to lock (measured 205 %).
+    res = hybrid.solve_punch(scenario.case.with_(solver={"condition_estimate": True}))
+    d = diagnose(res, scenario.reference)
+    assert d.sound(), d
+    assert d.stiffness_condition < 1e14, d
+    if scenario.reference is Reference.RIGID_PUNCH:
+        if scenario.case.mesh.element is hybrid.ElementFamily.Q:
+            assert d.pressure_error > 0.5, d
+        else:
+            assert d.pressure_error < RIGID_TOL, d
 
 
-@pytest.mark.parametrize("k", [1e-3, 1e-1, 1e1, 1e3], ids=lambda k: f"k={k:g}")
-def test_modulus_ratio_extremes(k):
-    res = hybrid.solve_punch(hybrid.PunchCase(block=hybrid.Material.isotropic(30.0 * k, 0.3),
-                                              mu=0.5))
-    check_sound(res)
+def test_diagnostics_catch_a_broken_equilibrium():
+    # The soundness check can fail: tractions that no longer carry the load are reported.
+    res = hybrid.solve_punch(SCENARIOS["mu=0.1"].case)
+    res.tractions["t_n"] = res.tractions["t_n"] * (1 + 1e-6)
+    d = diagnose(res)
+    assert not d.sound() and d.equilibrium_error == pytest.approx(1e-6, rel=1e-6)
 
 
-@pytest.mark.parametrize("G", [0.065, 0.03, 0.003], ids=lambda g: f"G={g}")
-def test_very_soft_shear(G):
-    block = hybrid.Material.orthotropic(30.0, 30.0, 30.0, 0.2, 0.2, 0.2, G)
-    check_sound(hybrid.solve_punch(hybrid.PunchCase(block=block, mu=0.5)))
-
-
-@pytest.mark.parametrize("mu", [0.0, 0.1, 1.0, 2.0, math.inf], ids=lambda m: f"mu={m}")
-def test_friction_range(mu):
-    res = hybrid.solve_punch(hybrid.paper_case("T2-07", mu=mu))
-    check_sound(res)
-    if mu >= 1.0:  # full stick (measured: every pair sticks from mu = 1 on)
-        assert all(s is hybrid.PairState.STICK for s in res.pair_states[1:])
+@pytest.mark.parametrize("mu", [1.0, 2.0, math.inf], ids=lambda m: f"mu={m}")
+def test_full_stick_from_mu_one(mu):
+    # measured: every pair but the one on the symmetry axis sticks from mu = 1 on
+    res = hybrid.solve_punch(SCENARIOS[f"mu={mu:g}"].case)
+    assert all(s is hybrid.PairState.STICK for s in res.pair_states[1:])
 
 
 @pytest.mark.parametrize("value", [1e-9, 1e-1], ids=["tiny", "large"])
 def test_indentation_extremes_are_scale_free(value):
+    # A linear problem with a scale-free contact set: normalized results equal to the
+    # contact tolerance scaled by the condition (1e-8 relative).
     ref = hybrid.solve_punch(hybrid.paper_case("T2-07"))
-    res = hybrid.solve_punch(hybrid.paper_case("T2-07", load={"value": value}))
-    check_sound(res)
+    res = hybrid.solve_punch(SCENARIOS[f"indentation={value:g}"].case)
     assert res.pair_states == ref.pair_states
     np.testing.assert_allclose(res.surface.sigma_y, ref.surface.sigma_y, rtol=1e-8)
 
 
-@pytest.mark.parametrize("angle", [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0],
-                         ids=lambda a: f"{a:g}deg")
-def test_fiber_angles(angle):
-    # Off-axis plies run on the full (mirrored) model, aligned ones on the half model.
-    res = hybrid.solve_punch(hybrid.paper_case("T2-12", angle=angle))
-    check_sound(res)
+@pytest.mark.parametrize("angle", [0.0, 15.0, 45.0, 90.0], ids=lambda a: f"{a:g}deg")
+def test_off_axis_plies_use_the_full_model(angle):
+    res = hybrid.solve_punch(SCENARIOS[f"angle={angle:g}"].case)
     assert res.punch_mesh.full == (angle % 90.0 != 0.0)
 
 
