@@ -92,16 +92,19 @@ class Assembly:
 
 
 def _csr_from_blocks(n: int, parts: list[tuple[np.ndarray, np.ndarray]]) -> sp.csr_matrix:
-    rows, cols, vals = [], [], []
-    index = np.int32 if n < 2 ** 31 and sum(Ke.size for _, Ke in parts) < 2 ** 31 else np.int64
+    total = sum(Ke.size for _, Ke in parts)
+    index = np.int32 if max(n, total) < 2 ** 31 else np.int64
+    rows, cols = np.empty(total, index), np.empty(total, index)
+    vals = np.empty(total)
+    at = 0
     for dofs, Ke in parts:
-        dofs = dofs.astype(index)
-        m = dofs.shape[1]
-        rows.append(np.repeat(dofs, m, axis=1).ravel())
-        cols.append(np.tile(dofs, (1, m)).ravel())
-        vals.append(Ke.ravel())
-    K = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                      shape=(n, n)).tocsr()
+        ne, m = dofs.shape
+        block = slice(at, at + Ke.size)
+        rows[block].reshape(ne, m, m)[...] = dofs[:, :, None]
+        cols[block].reshape(ne, m, m)[...] = dofs[:, None, :]
+        vals[block] = Ke.reshape(-1)
+        at += Ke.size
+    K = sp.coo_matrix((vals, (rows, cols)), shape=(n, n)).tocsr()
     K.sum_duplicates()
     return K
 

@@ -288,14 +288,18 @@ def element_matrices(element: type[Element], X: np.ndarray, C: np.ndarray,
     X = np.asarray(X, float)
     ids = np.arange(len(X)) if cell_ids is None else cell_ids
     C = np.broadcast_to(C, (len(X), 3, 3))
-    parts = []
+    if len(X) <= ELEMENT_CHUNK:
+        element.validate(X, ids)
+        return element.matrices(X, C)
+    out = None
     for s in range(0, len(X), ELEMENT_CHUNK):
         chunk = slice(s, s + ELEMENT_CHUNK)
         element.validate(X[chunk], ids[chunk])
-        parts.append(element.matrices(X[chunk], C[chunk]))
-    if len(parts) == 1:
-        return parts[0]
-    return ElementMatrices(np.concatenate([p.K for p in parts]),
-                           None if parts[0].recovery is None else
-                           np.concatenate([p.recovery for p in parts]),
-                           np.concatenate([p.J0 for p in parts]))
+        part = element.matrices(X[chunk], C[chunk])
+        if out is None:
+            out = ElementMatrices(*(None if a is None else np.empty((len(X),) + a.shape[1:])
+                                    for a in (part.K, part.recovery, part.J0)))
+        for a, b in ((out.K, part.K), (out.recovery, part.recovery), (out.J0, part.J0)):
+            if a is not None:
+                a[chunk] = b
+    return out
