@@ -29,7 +29,8 @@ import numpy as np
 from hybrid import STEEL
 from hybrid.theory import edge_exponent
 
-from .common import FIG7_POINT, crossings, interior, interp_at, loglog_slope, paper_case, row
+from .common import (FIG7_POINT, crossings, entry_point, interior, interp_at, loglog_slope,
+                     paper_case, row)
 
 NEAR_INDEPENDENT = 0.05
 REVERSAL_TOL = 0.03
@@ -447,9 +448,6 @@ def write(data: dict, outdir) -> list:
 plot = write
 
 
-def main(outdir="paper_output") -> dict:
-    from .common import standalone
-    import sys
-    return standalone(sys.modules[__name__], outdir)
+main = entry_point(__name__)
 
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 import time
 from pathlib import Path
 
@@ -16,7 +17,7 @@ from hybrid.theory import rigid_flat_punch_pressure as rigid_punch
 from .cache import Cache
 
 __all__ = ["paper_case", "row", "interior", "crossings", "loglog_slope", "line_points",
-           "LINE_DEPTH", "FIG7_POINT", "standalone", "rigid_punch", "linear_fit",
+           "LINE_DEPTH", "FIG7_POINT", "standalone", "entry_point", "rigid_punch", "linear_fit",
            "surface_of", "E_PUNCH", "surface_data", "interp_at", "surface_csv_rows", "line_data", "line_csv_rows"]
 
 #: The punch modulus E^A (steel, 10^6 psi): the paper's E_2 = 30e6 psi.
@@ -100,6 +101,14 @@ def standalone(module, outdir, verification: bool = False) -> dict:
     print(f"{module.__name__}: {time.perf_counter() - t0:.1f} s -> "
           + ", ".join(os.fspath(f) for f in files))
     return data
+
+
+def entry_point(module_name: str):
+    """The ``main(outdir, verification)`` of the figure or table module ``module_name``."""
+    def main(outdir="paper_output", verification: bool = False) -> dict:
+        return standalone(sys.modules[module_name], outdir, verification)
+    main.__doc__ = f"Compute and write {module_name.rpartition('.')[2]} into ``outdir``."
+    return main
 
 
 def surface_data(cache: Cache, case_ids, names=("sigma_y",), verification: bool = True) -> dict:

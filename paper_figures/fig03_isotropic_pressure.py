@@ -20,7 +20,8 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 from . import style
-from .common import interior, loglog_slope, paper_case, rigid_punch, standalone, surface_csv_rows, surface_data
+from .common import (entry_point, interior, loglog_slope, paper_case, rigid_punch,
+                     surface_csv_rows, surface_data)
 
 CASES = ["T1-02", "T1-01"]  # k = 1, k = 3
 STEM = "fig03_isotropic_pressure"
@@ -73,16 +74,10 @@ def plot(data: dict, outdir) -> list:
                  legend=False)
     style.legend(ax, r"steel punch $E^A$ = 30; " + style.MODULI_NOTE,
                  verification=bool(data["verification"]), loc="upper left")
-    files = style.save(fig, outdir, STEM)
-    files.append(style.write_csv(f"{outdir}/{STEM}.csv",
-                                 ["case_id", "label", "source", "x_over_w", "sigma_y_over_sigma_av",
-                                  "edge_node"], surface_csv_rows(data, ["sigma_y"])))
-    return files
+    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "source", "x_over_w", "sigma_y_over_sigma_av", "edge_node"], surface_csv_rows(data, ["sigma_y"])))
 
 
-def main(outdir="paper_output", verification: bool = False) -> dict:
-    import sys
-    return standalone(sys.modules[__name__], outdir, verification)
+main = entry_point(__name__)
 
 
 if __name__ == "__main__":

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import style
-from .common import E_PUNCH, FIG7_POINT, paper_case, row, standalone
+from .common import E_PUNCH, FIG7_POINT, entry_point, paper_case, row
 
 SERIES = {
     "isotropic, frictionless": ["T1-01", "T1-02", "T1-03", "T1-04", "T1-05"],
@@ -108,16 +108,10 @@ def plot(data: dict, outdir) -> list:
         ax.text(0.99, 0.02, f"+, x: {style.VERIF_NAME} (cases solved for Figs. 3-6)",
                 transform=ax.transAxes, ha="right", fontsize=7.5, color="0.35")
     del leg
-    files = style.save(fig, outdir, STEM)
-    files.append(style.write_csv(f"{outdir}/{STEM}.csv",
-                                 ["case_id", "label", "series", "source", "Ey_over_EA",
-                                  "tau_xy_over_sigma_av"], rows))
-    return files
+    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "series", "source", "Ey_over_EA", "tau_xy_over_sigma_av"], rows))
 
 
-def main(outdir="paper_output", verification: bool = False) -> dict:
-    import sys
-    return standalone(sys.modules[__name__], outdir, verification)
+main = entry_point(__name__)
 
 
 if __name__ == "__main__":

@@ -23,7 +23,7 @@ import numpy as np
 import hybrid
 
 from . import style
-from .common import linear_fit, row, standalone
+from .common import entry_point, linear_fit, row
 from .fig07_shear_point_modulus import point_values
 
 LOW_RANGE = 0.35
@@ -91,16 +91,10 @@ def plot(data: dict, outdir) -> list:
                  title="Fig. 8  Shear below the punch edge vs. $(G/E)^{1/2}$, all 30 cases (hybrid FE)",
                  legend=False)
     style.legend(ax, None, loc="upper left", fontsize=8)
-    files = style.save(fig, outdir, STEM)
-    files.append(style.write_csv(f"{outdir}/{STEM}.csv",
-                                 ["case_id", "label", "group", "source", "sqrt_G_over_Ey",
-                                  "tau_xy_over_sigma_av"], rows))
-    return files
+    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "group", "source", "sqrt_G_over_Ey", "tau_xy_over_sigma_av"], rows))
 
 
-def main(outdir="paper_output", verification: bool = False) -> dict:
-    import sys
-    return standalone(sys.modules[__name__], outdir, verification)
+main = entry_point(__name__)
 
 
 if __name__ == "__main__":

@@ -74,12 +74,8 @@ def plot(data: dict, outdir) -> list:
                        r"$\tau_{max}/\sigma_0 = (G_m/E_f)^{1/2}\,/\,\sqrt{2\ln(R/r)}$"
                        " (stands in for the paper's ref. 9)",
                  legend_title=None, loc="upper left")
-    files = style.save(fig, outdir, STEM)
     rows = [[s, t, a] for s, t, a in zip(data["s"], data["tau"], data["tau_alt"])]
-    files.append(style.write_csv(f"{outdir}/{STEM}.csv",
-                                 ["sqrt_Gm_over_Ef", f"tau_max_over_sigma0_R_over_r_{data['R_over_r']:g}",
-                                  f"tau_max_over_sigma0_R_over_r_{data['R_over_r_alt']:g}"], rows))
-    return files
+    return style.save(fig, outdir, STEM, csv_data=(["sqrt_Gm_over_Ef", f"tau_max_over_sigma0_R_over_r_{data['R_over_r']:g}", f"tau_max_over_sigma0_R_over_r_{data['R_over_r_alt']:g}"], rows))
 
 
 def main(outdir="paper_output", verification: bool = False) -> dict:

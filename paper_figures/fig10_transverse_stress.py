@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import style
-from .common import interior, interp_at, standalone, surface_csv_rows, surface_data
+from .common import entry_point, interior, interp_at, surface_csv_rows, surface_data
 
 PAIRS = [("T1-10", "T2-11"), ("T1-08", "T2-09")]  # (frictionless, mu = 0.5): E_y = 6, 18
 STEM = "fig10_transverse_stress"
@@ -71,16 +71,10 @@ def plot(data: dict, outdir) -> list:
                  title="Fig. 10  Transverse stress on the contact surface (lines: hybrid FE)",
                  legend=False)
     style.legend(ax, verification=bool(data["verification"]), loc="upper left")
-    files = style.save(fig, outdir, STEM)
-    files.append(style.write_csv(f"{outdir}/{STEM}.csv",
-                                 ["case_id", "label", "source", "x_over_w", "sigma_x_over_sigma_av",
-                                  "edge_node"], surface_csv_rows(data, ["sigma_x"])))
-    return files
+    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "source", "x_over_w", "sigma_x_over_sigma_av", "edge_node"], surface_csv_rows(data, ["sigma_x"])))
 
 
-def main(outdir="paper_output", verification: bool = False) -> dict:
-    import sys
-    return standalone(sys.modules[__name__], outdir, verification)
+main = entry_point(__name__)
 
 
 if __name__ == "__main__":

@@ -143,8 +143,10 @@ def legend(ax, title: str | None = MODULI_NOTE, verification: bool = False, **kw
     return leg
 
 
-def save(fig, outdir: str | os.PathLike, stem: str) -> list[Path]:
-    """Write ``stem.png`` and ``stem.pdf`` into ``outdir`` and close the figure."""
+def save(fig, outdir: str | os.PathLike, stem: str,
+         csv_data: tuple[Sequence[str], Iterable[Sequence]] | None = None) -> list[Path]:
+    """Write ``stem.png``, ``stem.pdf`` and, from ``csv_data = (header, rows)``, the plotted
+    data as ``stem.csv`` into ``outdir``; close the figure."""
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -153,6 +155,8 @@ def save(fig, outdir: str | os.PathLike, stem: str) -> list[Path]:
         fig.savefig(p, metadata={"CreationDate": None} if ext == "pdf" else None)
         paths.append(p)
     plt.close(fig)
+    if csv_data is not None:
+        paths.append(write_csv(out / f"{stem}.csv", *csv_data))
     return paths
 
 

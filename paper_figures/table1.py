@@ -13,7 +13,7 @@ import numpy as np
 
 import hybrid
 
-from .common import E_PUNCH, FIG7_POINT, interior, paper_case, row
+from .common import E_PUNCH, FIG7_POINT, entry_point, interior, paper_case, row
 from .tables import write_table
 
 STEM = "table1"
@@ -55,10 +55,7 @@ def write(data: dict, outdir) -> list:
 plot = write
 
 
-def main(outdir="paper_output") -> dict:
-    from .common import standalone
-    import sys
-    return standalone(sys.modules[__name__], outdir)
+main = entry_point(__name__)
 
 
 if __name__ == "__main__":

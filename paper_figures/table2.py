@@ -26,7 +26,7 @@ import numpy as np
 
 import hybrid
 
-from .common import paper_case, row
+from .common import entry_point, paper_case, row
 from .tables import write_table
 
 STEM = "table2"
@@ -146,10 +146,7 @@ def write(data: dict, outdir) -> list:
 plot = write
 
 
-def main(outdir="paper_output") -> dict:
-    from .common import standalone
-    import sys
-    return standalone(sys.modules[__name__], outdir)
+main = entry_point(__name__)
 
 
 if __name__ == "__main__":
