@@ -130,26 +130,27 @@ def compute(cache, figdata: dict | None = None) -> dict:
     slopes = dict(f3["edge_slope"])
     for cid in ("T1-05", "T1-08", "T1-12"):
         e = cache.hybrid(paper_case(cid))
-        slopes[cid] = loglog_slope(e.surface["x"], e.surface["sigma_y"], 5)[0]
-    theory = {cid: -edge_exponent(STEEL, paper_case(cid).block) for cid in ("T1-01", "T1-02", "T1-05")}
+        slopes[cid] = loglog_slope(e.surface["x"], e.surface["sigma_y"])[0]
+    theory = {cid: -edge_exponent(STEEL, paper_case(cid).block) for cid in slopes}
     grows = all(s < -0.05 for s in slopes.values())
     matches = all(abs(slopes[c] - t) <= EXPONENT_TOL for c, t in theory.items())
+    worst = max(theory, key=lambda c: abs(slopes[c] - theory[c]))
     rows.append(_row(
         "C2", "A singular stress point near the edge of the punch",
         "singular (rigid flat punch: sigma_y ~ (1 - x/w)^-0.5)",
-        "log-log slope of sigma_y vs (1-x/w), last 5 nodes before x=w: "
-        + ", ".join(f"{c} {_f(s, 2)}" for c, s in slopes.items())
-        + "; Williams/Dundurs theory of a 90-degree elastic wedge on a half-plane (isotropic): "
+        "log-log slope of sigma_y vs (1-x/w) over 3-30 edge cells: "
+        + ", ".join(f"{c} {_f(s, 3)}" for c, s in slopes.items())
+        + "; eigen-analysis of a 90-degree elastic wedge on a half-plane (Williams for the "
+        "isotropic, Stroh for the orthotropic blocks): "
         + ", ".join(f"{c} {_f(t, 3)}" for c, t in theory.items()),
         "n/a (its level-0 mesh has too few nodes near the edge for a slope)",
         "holds" if grows and matches else "differs",
-        "sigma_y grows as a power of the distance to the edge (mesh-independent: the same slope "
-        "on levels 1-3 for T1-02), weaker than the rigid punch's -0.5: the square corner of an "
-        "elastic punch has a weaker singularity, which hybrid reproduces for the isotropic "
-        "blocks (k = 3, 1, 0.2: "
-        f"{_f(slopes['T1-01'], 2)}, {_f(slopes['T1-02'], 2)}, {_f(slopes['T1-05'], 2)} against the "
-        f"theory's {_f(theory['T1-01'], 3)}, {_f(theory['T1-02'], 3)}, {_f(theory['T1-05'], 3)}).",
-        f"slope < -0.05 for every case; isotropic slopes within {EXPONENT_TOL} of the theory",
+        "sigma_y grows as a power of the distance to the edge, weaker than the rigid punch's "
+        "-0.5: the square corner of an elastic punch has a weaker singularity, the stronger the "
+        "softer the block in the loading direction and in shear. Hybrid reproduces the theory "
+        f"for isotropic and orthotropic blocks (largest gap {worst}: {_f(slopes[worst], 3)} vs "
+        f"{_f(theory[worst], 3)}).",
+        f"slope < -0.05 for every case; every slope within {EXPONENT_TOL} of the theory",
         {"slopes": slopes, "theory": theory}))
 
     # C3 -- Fig. 4: pressure nearly independent of friction

@@ -38,7 +38,7 @@ def compute(cache) -> dict:
     for c in CASES:
         t = cache.hybrid(paper_case(c)).tractions
         data["traction_mean"][c] = float(trapezoid(t["t_n"], t["x"]))
-    data["edge_slope"] = {c: loglog_slope(d["x"], d["sigma_y"], 5)[0]
+    data["edge_slope"] = {c: loglog_slope(d["x"], d["sigma_y"])[0]
                           for c, d in data["hybrid"].items()}
     rms = {}
     for c, d in data["hybrid"].items():

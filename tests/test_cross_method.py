@@ -81,18 +81,22 @@ def test_shear_ordering_along_the_edge_line(stiff, soft):
         assert (low < high).all()
 
 
-@pytest.mark.parametrize("case_id, rigid", [("T1-02", False), ("T1-02", True)],
-                         ids=["same-material", "rigid-punch"])
+@pytest.mark.parametrize("case_id, rigid", [("T1-02", False), ("T1-02", True), ("T1-08", False),
+                                            ("T1-13", False)],
+                         ids=["same-material", "rigid-punch", "Ey=18-G=0.7", "Ey=18-G=0.065"])
 def test_edge_singularity_exponent(case_id, rigid):
-    # Five-node log-log fits of sigma_y next to the edge against the Williams/Dundurs theory
-    # of a 90-degree elastic corner on a half-plane (-0.226; rigid limit -0.499). Measured:
-    # hybrid -0.218 / -0.430, FEniCSx P2 -0.280 / -0.524, the same on FEniCSx levels 1 and 2
-    # (a bias of the fit on a self-similar graded mesh, not discretization error), hence 0.1.
+    # Log-log fits of sigma_y over 3-30 smallest cells from the edge against the
+    # eigen-analysis of a 90-degree elastic corner on a half-plane (Williams for isotropic,
+    # Stroh for orthotropic blocks). Measured (hybrid / FEniCSx P2 / theory): -0.224 /
+    # -0.223 / -0.226; rigid -0.484 / -0.458 / -0.499; -0.385 / -0.386 / -0.395; -0.471 /
+    # -0.467 / -0.487. Tolerances: 1.5 x the largest measured gap of each comparison
+    # (hybrid-theory 0.017, FEniCSx-theory 0.041 and hybrid-FEniCSx 0.026, both rigid).
     h, f = hyb(case_id, rigid), fem(case_id, rigid)
     theory = -edge_exponent(_case(case_id, rigid).punch, _case(case_id, rigid).block)
     sh, sf = edge_slope(h.surface.x, h.surface.sigma_y)[0], edge_slope(f.surface.x, f.surface.sigma_y)[0]
-    assert abs(sh - sf) < 0.1
-    assert abs(sh - theory) < 0.1 and abs(sf - theory) < 0.1
+    assert abs(sh - sf) < 0.04
+    assert abs(sh - theory) < 0.026
+    assert abs(sf - theory) < 0.062
 
 
 def test_methods_converge_toward_each_other():

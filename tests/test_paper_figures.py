@@ -70,7 +70,7 @@ def test_common_helpers():
     xs = 1 - np.geomspace(1e-3, 0.5, 12)[::-1]
     xs = np.r_[xs, 1.0]
     s = np.r_[(1 - xs[:-1]) ** -0.5, 0.0]
-    assert loglog_slope(xs, s, 5)[0] == pytest.approx(-0.5, abs=1e-10)
+    assert loglog_slope(xs, s)[0] == pytest.approx(-0.5, abs=1e-10)
 
 
 # --------------------------------------------------------------------------- Fig. 4

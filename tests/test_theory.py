@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 import hybrid
-from hybrid.theory import edge_exponent, edge_slope, williams_field
+import math
+
+from hybrid.theory import edge_exponent, edge_slope, stroh_field, williams_field
 
 STEEL = hybrid.STEEL
 
@@ -38,18 +40,94 @@ def test_edge_exponent_limits():
     assert all(a < b for a, b in zip(ks, ks[1:]))  # softer block, stronger singularity
 
 
-@pytest.mark.parametrize("case_id", ["T1-01", "T1-02", "T1-05"], ids=["k=3", "k=1", "k=0.2"])
+RIGID = hybrid.Material.isotropic(3e7, 0.3)    # 1e6 x steel: exponents to ~1e-6 of rigid
+
+
+@pytest.mark.parametrize("case_id", ["T1-01", "T1-02", "T1-05", "T1-06", "T1-08", "T1-13"],
+                         ids=["k=3", "k=1", "k=0.2", "Ey=90-G=0.7", "Ey=18-G=0.7", "Ey=18-G=0.065"])
 def test_hybrid_edge_singularity_matches_theory(case_id):
-    # Five-node log-log fit next to the edge on mesh level 2 (smallest cell w/512):
-    # measured -0.108/-0.218/-0.363 against -0.108/-0.226/-0.400, the same on levels 1-3
-    # (the soft block's fit stays 0.04 weak: the next term of the expansion), hence 0.05.
+    # Log-log fit of sigma_y over 3-30 smallest cells from the edge on mesh level 2:
+    # measured 0.108 / 0.224 / 0.392 / 0.305 / 0.385 / 0.471 against the eigen-analysis
+    # 0.108 / 0.226 / 0.400 / 0.313 / 0.395 / 0.487 (isotropic: Williams, orthotropic:
+    # Stroh). The gap grows with the singularity (0.016 at most, the fit window's share of
+    # the next expansion term); 0.03 keeps a factor 2 and separates neighbouring materials
+    # of the table only partly, so the ordering is checked too.
     case = hybrid.paper_case(case_id, mesh={"level": 2})
     res = hybrid.solve_punch(case)
     slope, r = edge_slope(res.surface.x, res.surface.sigma_y)
-    assert r.max() < 0.05
-    np.testing.assert_allclose(-slope, edge_exponent(case.punch, case.block), atol=0.05)
+    assert r.max() < 0.06 and len(r) >= 5     # within 30 cells of w/512 from the edge
+    np.testing.assert_allclose(-slope, edge_exponent(case.punch, case.block), atol=0.03)
 
 
-def test_isotropic_only():
-    with pytest.raises(ValueError, match="isotropic"):
-        edge_exponent(STEEL, hybrid.paper_case("T1-07").block)
+def test_edge_exponent_ordering_over_the_orthotropic_rows():
+    # Softer shear and softer loading-direction modulus: stronger singularity (theory).
+    s = {cid: edge_exponent(STEEL, hybrid.paper_case(cid).block)
+         for cid in ("T1-06", "T1-08", "T1-13")}
+    assert s["T1-06"] < s["T1-08"] < s["T1-13"] < 0.5
+
+
+@pytest.mark.parametrize("angle", [0.0, 30.0])
+def test_stroh_field_satisfies_hooke_and_equilibrium(angle):
+    # The Stroh power-law field in Cartesian components, differentiated by central
+    # differences (h = 1e-5 at r ~ 1: truncation ~1e-10, round-off ~1e-11 on O(1) fields):
+    # Hooke's law (stresses = D strains) to 1e-7 and div sigma = 0 to 1e-4 (second
+    # differences, round-off ~1e-6 / h).
+    m = hybrid.paper_case("T1-13", angle=angle).block
+    lam, c = 0.63, np.array([0.3, -1.1, 0.7, 0.4])
+
+    def fields(x, y):
+        r, t = math.hypot(x, y), math.atan2(y, x)
+        srr, stt, srt, ur, ut = stroh_field(lam, c, t, m.stiffness)
+        co, si = math.cos(t), math.sin(t)
+        u = np.array([ur * co - ut * si, ur * si + ut * co]) * r ** lam
+        sxx = srr * co * co + stt * si * si - 2 * srt * si * co
+        syy = srr * si * si + stt * co * co + 2 * srt * si * co
+        sxy = (srr - stt) * si * co + srt * (co * co - si * si)
+        return u, np.array([sxx, syy, sxy]) * r ** (lam - 1)
+
+    h = 1e-5
+    for x, y in [(0.7, 0.4), (-0.5, 0.8), (-0.6, -0.3), (0.9, -0.2)]:
+        _, sig = fields(x, y)
+        ux = (fields(x + h, y)[0] - fields(x - h, y)[0]) / (2 * h)
+        uy = (fields(x, y + h)[0] - fields(x, y - h)[0]) / (2 * h)
+        strain = np.array([ux[0], uy[1], ux[1] + uy[0]])
+        np.testing.assert_allclose(m.stiffness @ strain, sig, rtol=0, atol=1e-7 * abs(sig).max())
+        sx = (fields(x + h, y)[1] - fields(x - h, y)[1]) / (2 * h)
+        sy = (fields(x, y + h)[1] - fields(x, y - h)[1]) / (2 * h)
+        div = np.array([sx[0] + sy[2], sx[2] + sy[1]])
+        np.testing.assert_allclose(div, 0.0, atol=1e-4 * abs(sig).max())
+
+
+def test_stroh_agrees_with_williams_near_isotropy():
+    # An orthotropic block 0.1 % away from isotropy: the exponent moves by O(1e-3) x its
+    # sensitivity (measured 7e-7); 1e-5 would catch a wrong branch or sign.
+    for E in (100.0, 30.0, 10.0):
+        iso = hybrid.Material.isotropic(E, 0.3)
+        near = hybrid.Material.orthotropic(E * 1.001, E, E, 0.3, 0.3, 0.3, E / 2.6)
+        assert edge_exponent(STEEL, near) == pytest.approx(edge_exponent(STEEL, iso), abs=1e-5)
+
+
+@pytest.mark.parametrize("case_id, angle", [("T1-06", 0.0), ("T1-13", 0.0), ("T1-08", 30.0)])
+def test_rigid_punch_on_orthotropic_block_is_square_root(case_id, angle):
+    # A frictionless rigid flat punch has the r^-1/2 singularity on any anisotropic
+    # half-plane (the pressure is 2 / (pi sqrt(1 - x^2)) for all of them).
+    block = hybrid.paper_case(case_id, angle=angle).block
+    assert edge_exponent(RIGID, block) == pytest.approx(0.5, abs=1e-5)
+
+
+@pytest.mark.parametrize("mu", [0.1, 0.5])
+def test_sliding_rigid_punch_matches_galin(mu):
+    # A rigid punch sliding with Coulomb friction on an isotropic half-plane: the edge
+    # exponents are 1/2 -+ gamma, tan(pi gamma) = mu (1 - 2 nu) / (2 (1 - nu)) (Galin);
+    # measured to 1e-6 (the punch is 1e6, not infinitely, stiffer).
+    nu = STEEL.nu_ab
+    gamma = math.atan(mu * (1 - 2 * nu) / (2 * (1 - nu))) / math.pi
+    assert edge_exponent(RIGID, STEEL, shear_ratio=mu) == pytest.approx(0.5 + gamma, abs=1e-5)
+    assert edge_exponent(RIGID, STEEL, shear_ratio=-mu) == pytest.approx(0.5 - gamma, abs=1e-5)
+
+
+def test_degenerate_anisotropic_input_is_refused():
+    # Isotropic constants given as an "orthotropic" material: Stroh's eigenvalues coincide.
+    m = hybrid.Material.orthotropic(30.0, 30.0, 30.0, 0.3, 0.3, 0.3, 30.0 / 2.6)
+    with pytest.raises(ValueError, match="degenerate"):
+        edge_exponent(STEEL, m)

@@ -28,6 +28,14 @@ def _max_diff(a, b, name):
                         - np.interp(XS, b.surface.x, getattr(b.surface, name))).max())
 
 
+def _edge_shear_ratio(res) -> float:
+    """tau_xy / sigma_y of the contact pair next to the edge: +-mu where the edge slides,
+    0 without friction (the interface condition of the edge eigen-analysis)."""
+    t = res.tractions
+    k = np.flatnonzero(t["x"] < 1 - 1e-9)[-1]
+    return float(t["t_t"][k] / t["t_n"][k]) if t["t_n"][k] else 0.0
+
+
 def _tau(res):
     return float(res.stress_at(POINT)[0, 2] / res.sigma_av)
 
@@ -72,14 +80,11 @@ def main(argv=None) -> int:
              f"{FEM['level']}, gamma0 = {verification.DEFAULT_GAMMA0}, theta = 1.", "",
              f"![surface stresses]({_overlay(results, args.out)})", "",
              "## Agreement (x/w <= 0.8 unless stated)", "",
-             "| case | max d(sigma_y/sigma_AV) | max d(sigma_x/sigma_AV) | tau/sigma_AV at (1, -0.04687) hybrid / FEniCSx | edge slope hybrid / FEniCSx | theory |",
+             "| case | max d(sigma_y/sigma_AV) | max d(sigma_x/sigma_AV) | tau/sigma_AV at (1, -0.04687) hybrid / FEniCSx | edge slope hybrid / FEniCSx | theory (edge sliding at the hybrid tau/sigma_y) |",
              "|---|---|---|---|---|---|"]
     for cid, (h, f) in results.items():
         case = hybrid.paper_case(cid)
-        try:
-            theory = f"{-edge_exponent(case.punch, case.block):.3f}"
-        except ValueError:
-            theory = "n/a (orthotropic)"
+        theory = f"{-edge_exponent(case.punch, case.block, shear_ratio=_edge_shear_ratio(h)):.3f}"
         lines.append(f"| {cid} | {_max_diff(h, f, 'sigma_y'):.4f} | {_max_diff(h, f, 'sigma_x'):.4f} "
                      f"| {_tau(h):.3f} / {_tau(f):.3f} | {edge_slope(h.surface.x, h.surface.sigma_y)[0]:.3f}"
                      f" / {edge_slope(f.surface.x, f.surface.sigma_y)[0]:.3f} | {theory} |")
