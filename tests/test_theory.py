@@ -36,8 +36,9 @@ def test_edge_exponent_limits():
     rigid = hybrid.Material.isotropic(3e7, 0.3)
     np.testing.assert_allclose(edge_exponent(rigid, STEEL), 0.5, atol=1e-5)
     assert edge_exponent(STEEL, hybrid.Material.isotropic(3e4, 0.3)) == 0.0
-    ks = [edge_exponent(STEEL, hybrid.Material.isotropic(30.0 / k, 0.3)) for k in (0.3, 1, 3, 30)]
-    assert all(a < b for a, b in zip(ks, ks[1:]))  # softer block, stronger singularity
+    # k = E_block / E_punch (the paper's E_1 / E_2): softer block, stronger singularity
+    ks = [edge_exponent(STEEL, hybrid.Material.isotropic(30.0 * k, 0.3)) for k in (3, 1, 0.3, 0.03)]
+    assert all(a < b for a, b in zip(ks, ks[1:]))
 
 
 RIGID = hybrid.Material.isotropic(3e7, 0.3)    # 1e6 x steel: exponents to ~1e-6 of rigid
