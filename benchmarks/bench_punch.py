@@ -6,7 +6,8 @@ Runs the frictional case T2-07 on every mesh (``L`` = mesh level L, ``L:g`` = le
 with grading g; level 5 with grading 1.5 has 1.17M dofs) and the paper-sized case
 (``--paper-case``, default T1-01, at mesh level 0, close to the paper's 684-dof mesh)
 once per backend. Prints dofs, contact pairs, total time (including the result's
-surface stresses) and the phases of ``r.stats['times']``: mesh, assembly,
+surface stresses) and the phases of ``r.stats['times']``: mesh, elements (element
+matrices), assembly (of the sparse K),
 factorization (with MUMPS including the Schur complement on the contact dofs),
 condensation (the contact flexibility W K^-1 W^T: from that Schur complement, or by
 2m solves with SuperLU; plus two solves), contact, recovery. It rewrites
@@ -26,7 +27,8 @@ from pathlib import Path
 import hybrid
 from hybrid.linalg import Backend, available_backends, resolve_backend
 
-PHASES = ("mesh", "assembly", "factorization", "condensation", "contact", "recovery")
+PHASES = ("mesh", "elements", "assembly", "factorization", "condensation", "contact",
+          "recovery")
 FIELDS = ("case", "level", "grading", "backend", "schur_complement", "dofs", "free_dofs", "pairs", "factor_nnz", "total_s",
           *(f"{p}_s" for p in PHASES), "increments", "iterations", "P", "python", "date")
 

@@ -15,7 +15,7 @@ Two cases, a ladder of meshes per method, wall time of each solve (mesh to recov
   indentation.
 
 Writes ``error_vs_time.csv`` (with each solve's time split in ``phases``: hybrid's mesh,
-assembly, factorization, condensation, contact, recovery; FEniCSx's mesh, setup = forms,
+elements, assembly, factorization, condensation, contact, recovery; FEniCSx's mesh, setup = forms,
 JIT and assembly set-up, solve = the Newton load steps, post) and ``error_vs_time.png``,
 and prints the observed rates and, at equal contact-pressure error, the time ratio of
 FEniCSx P1 to hybrid.

@@ -1,7 +1,8 @@
 """Global assembly, stress recovery and a general linear elastic solve."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, field
 from typing import Mapping, Sequence, Union
 
 import numpy as np
@@ -39,6 +40,8 @@ class Assembly:
     mesh: Mesh
     K: sp.csr_matrix
     blocks: dict
+    #: wall times (s): ``elements`` (validation + element matrices), ``sparse`` (global K)
+    times: dict = field(default_factory=dict, compare=False)
 
     def stresses(self, u: np.ndarray, xi: np.ndarray = np.zeros((1, 2))) -> np.ndarray:
         """Stresses (ncells, npts, 3) ``[s_x, s_y, t_xy]`` at natural points ``xi`` (npts, 2).
@@ -111,6 +114,7 @@ def _csr_from_blocks(n: int, parts: list[tuple[np.ndarray, np.ndarray]]) -> sp.c
 
 def assemble(mesh: Mesh, material: MaterialSpec, element: str = "ps4") -> Assembly:
     """Element matrices of every cell and the global stiffness (see :func:`assemble_stiffness`)."""
+    t0 = time.perf_counter()
     C_all = _cell_compliances(mesh, material)
     blocks, parts = {}, []
     for n, (ids, conn) in mesh.blocks.items():
@@ -119,7 +123,9 @@ def assemble(mesh: Mesh, material: MaterialSpec, element: str = "ps4") -> Assemb
         mats: ElementMatrices = element_matrices(cls, mesh.nodes[conn], C, ids)
         blocks[n] = (cls, ids, conn, mats, C)
         parts.append((mesh.cell_dofs(conn), mats.K))
-    return Assembly(mesh, _csr_from_blocks(mesh.ndofs, parts), blocks)
+    t1 = time.perf_counter()
+    K = _csr_from_blocks(mesh.ndofs, parts)
+    return Assembly(mesh, K, blocks, {"elements": t1 - t0, "sparse": time.perf_counter() - t1})
 
 
 def assemble_stiffness(mesh: Mesh, material: MaterialSpec, element: str = "ps4") -> sp.csr_matrix:

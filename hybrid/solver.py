@@ -47,6 +47,9 @@ def solve_punch(case: PunchCase) -> PunchResult:
     materials = np.array([case.punch, case.block], dtype=object)[pm.body]
     asm = assemble(mesh, materials, case.mesh.element.value)
     timer.lap("assembly")
+    total = timer.times.pop("assembly")
+    timer.times["elements"] = asm.times["elements"]
+    timer.times["assembly"] = total - asm.times["elements"]   # the sparse K
 
     n = mesh.ndofs
     fixed = np.unique(np.concatenate([2 * pm.symmetry, 2 * pm.anchor, 2 * pm.block_side,

@@ -206,3 +206,14 @@ def test_solver_reports_the_stiffness_condition_on_request():
     assert 1e2 < res.stats["stiffness_condition"] < 1e12
     with pytest.raises(ValueError, match="condition_estimate must be true or false"):
         case.with_(solver={"condition_estimate": "yes"})
+
+
+@needs_mumps
+def test_indefinite_schur_block_is_refused():
+    # The negative pivot sits in the Schur block, which MUMPS does not factor: the dense
+    # Cholesky of the Schur complement in flexibility() must refuse it.
+    K = sp.diags(np.r_[np.ones(9), -1.0]).tocsr()
+    lu = factorize(K, Backend.MUMPS, schur_dofs=[8, 9])
+    W = sp.csr_matrix(([1.0, -1.0], ([0, 0], [8, 9])), shape=(1, 10))
+    with pytest.raises(np.linalg.LinAlgError, match="not positive definite"):
+        lu.flexibility(W)

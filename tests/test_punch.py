@@ -271,3 +271,17 @@ def test_stress_on_a_cell_edge_is_the_mean_of_both_sides():
     left, right = res.stress_at([[1.0 - eps, y], [1.0 + eps, y]])
     np.testing.assert_allclose(on_edge, 0.5 * (left + right), rtol=1e-6, atol=1e-12)
     assert abs(left[2] - right[2]) > 1e-3 * abs(left[2])  # the two sides do differ
+
+
+def test_time_split_has_every_phase():
+    # The phases the benchmarks report, in data-flow order; each a non-negative wall time
+    # and together no more than the whole call (they are disjoint laps of one clock).
+    import time
+    t0 = time.perf_counter()
+    res = hybrid.solve_punch(hybrid.paper_case("T2-07"))
+    wall = time.perf_counter() - t0
+    times = res.stats["times"]
+    assert list(times) == ["mesh", "elements", "assembly", "factorization", "condensation",
+                           "contact", "recovery"]
+    assert all(t >= 0 for t in times.values())
+    assert sum(times.values()) <= wall
