@@ -126,6 +126,18 @@ hybrid's active-set solver (one proportional step). The verification column hold
 FEniCSx's slip fraction only for cases the figures solved (others '-')."""
 
 
+def _t2_06_note(data: dict) -> str:
+    """The paper's T2-06 row contradicts itself; our value next to its two readings."""
+    r = dict(zip(data["header"], next(x for x in data["rows"] if x[0] == "T2-06")))
+    slide, ratio = r["ours slide (reading 1)"], r["ours slide/stick % (reading 1)"]
+    return ("T2-06 (mu = 0.4): the paper prints slide 0.01171, stick 0.9829 and slide/stick "
+            "11.91 %, which do not fit together (0.01171 / 0.9829 = 1.19 %, 1 - 0.01171 = "
+            "0.98829); slide 0.1171 with stick 0.8829 would give 13.26 %. Ours: slide "
+            f"{slide:.4g}, slide/stick {ratio:.4g} %: "
+            + ("the 0.1171 reading (to one w/256 edge cell)." if abs(slide - 0.1171) < 1 / 256
+               else "neither reading."))
+
+
 def write(data: dict, outdir) -> list:
     g = data["grouping"]
     lines = [NOTES, "", "Is the slide fraction dominated by mu or by the material? omega^2 = "
@@ -138,6 +150,7 @@ def write(data: dict, outdir) -> list:
                      f"{v['omega2_material']:.2f}; pair changes: mu only {pc['mu_only']:.3f} "
                      f"({pc['n_mu_only']} pairs), material only {pc['material_only']:.3f} "
                      f"({pc['n_material_only']} pairs); ranges {rng}")
+    lines += ["", _t2_06_note(data)]
     return write_table(outdir, STEM, data["header"], data["rows"],
                        "Table 2 - Frictional contact cases, slide/stick: paper vs ours",
                        "\n".join(lines))
