@@ -104,7 +104,11 @@ def stroh_field(lam: float, coeffs: np.ndarray, theta: float, stiffness: np.ndar
     ``f_alpha(z) = c_alpha z**lam`` with ``c = (x1 + i y1, x2 + i y2)``, ``coeffs =
     (x1, y1, x2, y2)``, in an anisotropic body (2D stiffness as in
     :attr:`Material.stiffness`)."""
-    p, a, b = _stroh_eigen(stiffness)
+    return _stroh_polar(lam, coeffs, theta, *_stroh_eigen(stiffness))
+
+
+def _stroh_polar(lam: float, coeffs: np.ndarray, theta: float, p, a, b):
+    """:func:`stroh_field` for the Stroh eigen-solution ``(p, a, b)`` of the material."""
     c = np.array([coeffs[0] + 1j * coeffs[1], coeffs[2] + 1j * coeffs[3]])
     zl = _zeta_power(p, theta, lam)
     zl1 = _zeta_power(p, theta, lam - 1)
@@ -126,10 +130,9 @@ def _body(m: Material):
         kappa = 3 - 4 * nu if m.plane is Plane.STRAIN else (3 - nu) / (1 + nu)
         constants = (E / (2 * (1 + nu)), kappa)
         return lambda lam, theta: _williams_rows(lam, theta, *constants)
-    D = m.stiffness
-    _stroh_eigen(D)   # fail early on a degenerate material
+    eigen = _stroh_eigen(m.stiffness)   # once per body (and fails early if degenerate)
     return lambda lam, theta: np.array(
-        [stroh_field(lam, e, theta, D) for e in np.eye(4)]).T
+        [_stroh_polar(lam, e, theta, *eigen) for e in np.eye(4)]).T
 
 
 def _determinant(lam: float, punch, block, wedge: float, shear_ratio: float) -> float:
@@ -186,8 +189,8 @@ EDGE_WINDOW = (3.0, 30.0)
 def edge_slope(x: np.ndarray, s: np.ndarray,
                window: tuple[float, float] = EDGE_WINDOW) -> tuple[float, np.ndarray]:
     """Least-squares slope of ``log s`` against ``log(1 - x)`` over the nodes with
-    ``window[0] h <= 1 - x <= window[1] h``, h the spacing of the two nodes closest to the
-    edge x = 1 (the edge node excluded), where ``s > 0``; returns ``(slope, the 1 - x
+    ``window[0] h <= 1 - x <= window[1] h``, h the distance to the edge x = 1 of the node
+    next to it (the edge node itself is excluded), where ``s > 0``; returns ``(slope, the 1 - x
     values used)``. Compare ``-slope`` with :func:`edge_exponent` (a rigid flat punch
     gives slope -0.5)."""
     x = np.asarray(x, float)
