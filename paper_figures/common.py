@@ -18,7 +18,7 @@ from .cache import Cache
 
 __all__ = ["paper_case", "row", "interior", "crossings", "loglog_slope", "line_points",
            "LINE_DEPTH", "FIG7_POINT", "standalone", "entry_point", "rigid_punch", "linear_fit",
-           "surface_of", "E_PUNCH", "surface_data", "interp_at", "surface_csv_rows", "line_data", "line_csv_rows"]
+           "surface_of", "E_PUNCH", "surface_data", "interp_at", "surface_csv", "line_data", "line_csv"]
 
 #: The punch modulus E^A (steel, 10^6 psi): the paper's E_2 = 30e6 psi.
 E_PUNCH = 30.0
@@ -141,16 +141,19 @@ def interp_at(x: np.ndarray, v: np.ndarray, x0: float) -> float:
     return float(np.interp(x0, np.asarray(x, float), np.asarray(v, float)))
 
 
-def surface_csv_rows(data: dict, names) -> list:
-    """Long-format CSV rows ``(case_id, label, source, x/w, values..., edge_node)``."""
+def surface_csv(data: dict, names) -> tuple[list, list]:
+    """Header and long-format CSV rows ``(case_id, label, source, x/w, values..., edge_node)``
+    of :func:`surface_data` (values normalized by sigma_AV)."""
     from .style import plain_label
+    header = ["case_id", "label", "source", "x_over_w",
+              *(f"{n}_over_sigma_av" for n in names), "edge_node"]
     rows = []
     for source in ("hybrid", "verification"):
         for cid, d in data.get(source, {}).items():
             for i in range(len(d["x"])):
                 rows.append([cid, plain_label(cid), source, d["x"][i],
                              *[d[n][i] for n in names], int(bool(d["edge"][i]))])
-    return rows
+    return header, rows
 
 
 def line_data(cache: Cache, case_ids, verification: bool = True, n: int = 401) -> dict:
@@ -202,10 +205,12 @@ def layer_centres(case, depth: float = LINE_DEPTH) -> np.ndarray:
     return np.sort(mid[mid >= -depth])[::-1]
 
 
-def line_csv_rows(data: dict) -> list:
-    """Long-format CSV rows ``(case_id, label, source, sampling, y/w, tau/sigma_AV)``; sampling is
-    ``dense`` (the staircase) or ``layer_centre`` (one value per hybrid cell layer)."""
+def line_csv(data: dict) -> tuple[list, list]:
+    """Header and long-format CSV rows ``(case_id, label, source, sampling, y/w,
+    tau/sigma_AV)`` of :func:`line_data`; sampling is ``dense`` (the staircase) or
+    ``layer_centre`` (one value per hybrid cell layer)."""
     from .style import plain_label
+    header = ["case_id", "label", "source", "sampling", "y_over_w", "tau_xy_over_sigma_av"]
     rows = []
     for source in ("hybrid", "verification"):
         for cid, tau in data.get(source, {}).items():
@@ -213,4 +218,4 @@ def line_csv_rows(data: dict) -> list:
     for cid, tau in data.get("layer_tau", {}).items():
         rows += [[cid, plain_label(cid), "hybrid", "layer_centre", yy, tt]
                  for yy, tt in zip(data["layer_y"][cid], tau)]
-    return rows
+    return header, rows

@@ -21,7 +21,7 @@ from scipy.integrate import trapezoid
 
 from . import style
 from .common import (entry_point, interior, loglog_slope, paper_case, rigid_punch,
-                     surface_csv_rows, surface_data)
+                     surface_csv, surface_data)
 
 CASES = ["T1-02", "T1-01"]  # k = 1, k = 3
 STEM = "fig03_isotropic_pressure"
@@ -74,7 +74,7 @@ def plot(data: dict, outdir) -> list:
                  legend=False)
     style.legend(ax, r"steel punch $E^A$ = 30; " + style.MODULI_NOTE,
                  verification=bool(data["verification"]), loc="upper left")
-    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "source", "x_over_w", "sigma_y_over_sigma_av", "edge_node"], surface_csv_rows(data, ["sigma_y"])))
+    return style.save(fig, outdir, STEM, csv_data=surface_csv(data, ["sigma_y"]))
 
 
 main = entry_point(__name__)

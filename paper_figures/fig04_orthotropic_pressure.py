@@ -23,7 +23,7 @@ from itertools import combinations
 import numpy as np
 
 from . import style
-from .common import crossings, entry_point, interior, surface_csv_rows, surface_data
+from .common import crossings, entry_point, interior, surface_csv, surface_data
 
 FRICTIONLESS = ["T1-08", "T1-09", "T1-10", "T1-12"]
 FRICTIONAL = ["T2-09", "T2-10", "T2-11", "T2-12"]
@@ -151,7 +151,7 @@ def plot(data: dict, outdir) -> list:
     style.finish(az, style.X_W, r"$\sigma_y/\sigma_{AV}\;-\;(\sigma_y/\sigma_{AV})_{E_y = 18}$",
                  title=r"(b) difference to the stiffest block ($E_y$ = 18), same $\mu$", legend=False)
     fig.suptitle("Fig. 4  Contact pressure, orthotropic blocks, frictionless and frictional", fontsize=11)
-    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "source", "x_over_w", "sigma_y_over_sigma_av", "edge_node"], surface_csv_rows(data, ["sigma_y"])))
+    return style.save(fig, outdir, STEM, csv_data=surface_csv(data, ["sigma_y"]))
 
 
 main = entry_point(__name__)

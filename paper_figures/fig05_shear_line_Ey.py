@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import style
-from .common import FIG7_POINT, entry_point, line_csv_rows, line_data, row
+from .common import FIG7_POINT, entry_point, line_csv, line_data, row
 
 SERIES = ["T2-09", "T2-10", "T2-11", "T2-12"]  # G = 0.7, mu = 0.5, E_y = 18, 12, 6, 1.68
 EXTRA = ["T2-15"]  # E_y = 18, G = 0.7, mu = 0.2 (the caption's mu)
@@ -82,7 +82,7 @@ def plot(data: dict, outdir) -> list:
     style.legend(ax, style.MODULI_NOTE + "; hybrid FE: markers at cell-layer mid-depths",
                  verification=bool(data["verification"]),
                  loc="lower left")
-    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "source", "sampling", "y_over_w", "tau_xy_over_sigma_av"], line_csv_rows(data)))
+    return style.save(fig, outdir, STEM, csv_data=line_csv(data))
 
 
 main = entry_point(__name__)

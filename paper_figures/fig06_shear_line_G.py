@@ -16,7 +16,7 @@ with G in every group (at the point, and on average over the line), per group.
 from __future__ import annotations
 
 from . import style
-from .common import entry_point, line_csv_rows, line_data, row
+from .common import entry_point, line_csv, line_data, row
 from .fig05_shear_line_Ey import draw_lines
 
 SERIES_MU02 = ["T2-15", "T2-16", "T2-17"]  # E_y = 18, mu = 0.2, G = 0.7, 4.0, 7.5
@@ -59,7 +59,7 @@ def plot(data: dict, outdir) -> list:
                  loc="lower left")
     fig.suptitle("Fig. 6  Shear along x/w = 1.0, varying the shear modulus G "
                  "(markers: hybrid FE at cell-layer mid-depths)", fontsize=11)
-    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "source", "sampling", "y_over_w", "tau_xy_over_sigma_av"], line_csv_rows(data)))
+    return style.save(fig, outdir, STEM, csv_data=line_csv(data))
 
 
 main = entry_point(__name__)

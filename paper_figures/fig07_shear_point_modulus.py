@@ -108,7 +108,8 @@ def plot(data: dict, outdir) -> list:
         ax.text(0.99, 0.02, f"+, x: {style.VERIF_NAME} (cases solved for Figs. 3-6)",
                 transform=ax.transAxes, ha="right", fontsize=7.5, color="0.35")
     del leg
-    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "series", "source", "Ey_over_EA", "tau_xy_over_sigma_av"], rows))
+    return style.save(fig, outdir, STEM, csv_data=(
+        ["case_id", "label", "series", "source", "Ey_over_EA", "tau_xy_over_sigma_av"], rows))
 
 
 main = entry_point(__name__)

@@ -91,7 +91,8 @@ def plot(data: dict, outdir) -> list:
                  title="Fig. 8  Shear below the punch edge vs. $(G/E)^{1/2}$, all 30 cases (hybrid FE)",
                  legend=False)
     style.legend(ax, None, loc="upper left", fontsize=8)
-    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "group", "source", "sqrt_G_over_Ey", "tau_xy_over_sigma_av"], rows))
+    return style.save(fig, outdir, STEM, csv_data=(
+        ["case_id", "label", "group", "source", "sqrt_G_over_Ey", "tau_xy_over_sigma_av"], rows))
 
 
 main = entry_point(__name__)

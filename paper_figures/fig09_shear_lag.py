@@ -75,7 +75,9 @@ def plot(data: dict, outdir) -> list:
                        " (stands in for the paper's ref. 9)",
                  legend_title=None, loc="upper left")
     rows = [[s, t, a] for s, t, a in zip(data["s"], data["tau"], data["tau_alt"])]
-    return style.save(fig, outdir, STEM, csv_data=(["sqrt_Gm_over_Ef", f"tau_max_over_sigma0_R_over_r_{data['R_over_r']:g}", f"tau_max_over_sigma0_R_over_r_{data['R_over_r_alt']:g}"], rows))
+    return style.save(fig, outdir, STEM, csv_data=(
+        ["sqrt_Gm_over_Ef", f"tau_max_over_sigma0_R_over_r_{data['R_over_r']:g}",
+         f"tau_max_over_sigma0_R_over_r_{data['R_over_r_alt']:g}"], rows))
 
 
 def main(outdir="paper_output", verification: bool = False) -> dict:

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import style
-from .common import entry_point, interior, interp_at, surface_csv_rows, surface_data
+from .common import entry_point, interior, interp_at, surface_csv, surface_data
 
 PAIRS = [("T1-10", "T2-11"), ("T1-08", "T2-09")]  # (frictionless, mu = 0.5): E_y = 6, 18
 STEM = "fig10_transverse_stress"
@@ -71,7 +71,7 @@ def plot(data: dict, outdir) -> list:
                  title="Fig. 10  Transverse stress on the contact surface (lines: hybrid FE)",
                  legend=False)
     style.legend(ax, verification=bool(data["verification"]), loc="upper left")
-    return style.save(fig, outdir, STEM, csv_data=(["case_id", "label", "source", "x_over_w", "sigma_x_over_sigma_av", "edge_node"], surface_csv_rows(data, ["sigma_x"])))
+    return style.save(fig, outdir, STEM, csv_data=surface_csv(data, ["sigma_x"]))
 
 
 main = entry_point(__name__)
