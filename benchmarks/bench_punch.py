@@ -7,12 +7,11 @@ with grading g; level 5 with grading 1.5 has 1.17M dofs) and the paper-sized cas
 (``--paper-case``, default T1-01, at mesh level 0, close to the paper's 684-dof mesh)
 once per backend. Prints dofs, contact pairs, total time (including the result's
 surface stresses) and the phases of ``r.stats['times']``: mesh, elements (element
-matrices), assembly (of the sparse K),
-factorization (with MUMPS including the Schur complement on the contact dofs),
-condensation (the contact flexibility W K^-1 W^T: from that Schur complement, or by
-2m solves with SuperLU; plus two solves), contact, recovery. It rewrites
-``benchmarks/results/punch_timing.csv`` (or ``--csv``; ``--append`` adds to it). Targets: >= 100k dofs under
-10 s; >= 1M dofs under 60 s.
+matrices), assembly (of the sparse K), factorization (with MUMPS including the Schur
+complement on the contact dofs), condensation (the contact flexibility W K^-1 W^T: from
+that Schur complement, or by 2m solves with SuperLU; plus two solves), contact,
+recovery. It rewrites ``benchmarks/results/punch_timing.csv`` (or ``--csv``; ``--append``
+adds to it). Targets: >= 100k dofs under 10 s; >= 1M dofs under 60 s.
 
 The backend's one-off import (petsc4py/MPI start-up, ~0.4 s) is done before the timings.
 """
@@ -29,8 +28,9 @@ from hybrid.linalg import Backend, available_backends, resolve_backend
 
 PHASES = ("mesh", "elements", "assembly", "factorization", "condensation", "contact",
           "recovery")
-FIELDS = ("case", "level", "grading", "backend", "schur_complement", "dofs", "free_dofs", "pairs", "factor_nnz", "total_s",
-          *(f"{p}_s" for p in PHASES), "increments", "iterations", "P", "python", "date")
+FIELDS = ("case", "level", "grading", "backend", "schur_complement", "dofs", "free_dofs",
+          "pairs", "factor_nnz", "total_s", *(f"{p}_s" for p in PHASES), "increments",
+          "iterations", "P", "python", "date")
 
 
 def parse_mesh(spec: str) -> tuple[int, float]:
@@ -39,7 +39,7 @@ def parse_mesh(spec: str) -> tuple[int, float]:
     return int(level), float(grading) if grading else hybrid.MeshSpec().grading
 
 
-def run(case_id: str, level: int, backend: Backend, grading: float = 2.0) -> dict:
+def run(case_id: str, level: int, grading: float, backend: Backend) -> dict:
     case = hybrid.paper_case(case_id, mesh={"level": level, "grading": grading},
                              solver={"backend": backend.value})
     t0 = time.perf_counter()
@@ -79,17 +79,17 @@ def main(argv=None) -> None:
     if args.paper_case:
         jobs += [(args.paper_case, 0, hybrid.MeshSpec().grading, b) for b in backends]
 
-    head = (f"{'case':6} {'lvl':>3} {'grad':>4} {'backend':8} {'dofs':>9} {'pairs':>6} {'total':>7} "
-            + " ".join(f"{p[:6]:>7}" for p in PHASES))
+    head = (f"{'case':6} {'lvl':>3} {'grad':>4} {'backend':8} {'dofs':>9} {'pairs':>6} "
+            f"{'total':>7} " + " ".join(f"{p[:6]:>7}" for p in PHASES))
     print(head)
     print("-" * len(head))
     rows = []
     for case_id, level, grading, backend in jobs:
-        row = run(case_id, level, backend, grading)
+        row = run(case_id, level, grading, backend)
         rows.append(row)
-        print(f"{case_id:6} {level:3d} {grading:4.2g} {backend.value:8} {row['dofs']:9d} {row['pairs']:6d} "
-              f"{row['total_s']:7.2f} " + " ".join(f"{row[p + '_s']:7.2f}" for p in PHASES),
-              flush=True)
+        print(f"{case_id:6} {level:3d} {grading:4.2g} {backend.value:8} {row['dofs']:9d} "
+              f"{row['pairs']:6d} {row['total_s']:7.2f} "
+              + " ".join(f"{row[p + '_s']:7.2f}" for p in PHASES), flush=True)
     args.csv.parent.mkdir(parents=True, exist_ok=True)
     append = args.append and args.csv.exists()
     with open(args.csv, "a" if append else "w", newline="") as fh:

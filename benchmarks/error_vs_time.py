@@ -15,10 +15,10 @@ Two cases, a ladder of meshes per method, wall time of each solve (mesh to recov
   indentation.
 
 Writes ``error_vs_time.csv`` (with each solve's time split in ``phases``: hybrid's mesh,
-elements, assembly, factorization, condensation, contact, recovery; FEniCSx's mesh, setup = forms,
-JIT and assembly set-up, solve = the Newton load steps, post) and ``error_vs_time.png``,
-and prints the observed rates and, at equal contact-pressure error, the time ratio of
-FEniCSx P1 to hybrid.
+elements, assembly, factorization, condensation, contact, recovery; FEniCSx's mesh,
+setup = forms, JIT and assembly set-up, solve = the Newton load steps, post) and
+``error_vs_time.png``, and prints the observed rates and, at equal contact-pressure
+error, the time ratio of FEniCSx P1 to hybrid.
 """
 from __future__ import annotations
 
@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 import hybrid
+from hybrid.theory import rigid_flat_punch_pressure
 
 RIGID = hybrid.Material.isotropic(30000.0, 0.3)
 POINT = np.array([[1.0, -0.04687]])
@@ -102,7 +103,7 @@ def main(argv=None) -> None:
                 print(f"{cname:12s} {method:10s} level {level}: {wall:8.2f} s", flush=True)
         fine = [runs["hybrid-ps4", lv] for lv in args.hybrid_levels[-3:]]
         if cname == "frictionless":
-            ref_p = 2.0 / (np.pi * np.sqrt(1.0 - xp ** 2))
+            ref_p = rigid_flat_punch_pressure(xp)
             order = {}
         else:
             ref_p, p_p = _richardson([r[2] for r in fine])
