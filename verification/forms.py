@@ -1,12 +1,13 @@
 """The Nitsche contact forms (UFL, compiled by dolfinx) on a :class:`~verification.model.Model`.
 
-Notation: ``n = e_y`` (the block's outward normal on Gamma_c); the traction of the
-interface is the weighted mean of the two sides' tractions,
+Notation: ``n`` the block's outward unit normal on Gamma_c and ``t`` a unit tangent (the
+model's ``normal`` and ``tangent``: e_y and e_x for the punch, radial for the pin); the
+traction of the interface is the weighted mean of the two sides' tractions,
 ``sigma(u) n = w_b sigma_b(u_b) n + w_p sigma_p(u_p) n`` (each side's stress taken from its
 own cell: the side is selected by a DG0 block indicator, never by assuming which side is
-'+'), ``sigma_n = n.sigma n`` and ``sigma_t = e_x.sigma n``; the jumps ``[u]_n = (u_p - u_b).n``,
-``[u]_t = (u_p - u_b).e_x``; the gap ``g = g0 + [u]_n`` (g0: the punch profile's initial gap,
-nodal interpolant). With ``k = E / h`` of each side (E: :func:`~verification.model.nitsche_modulus`,
+'+'), ``sigma_n = n.sigma n`` and ``sigma_t = t.sigma n``; the jumps ``[u]_n = (u_p - u_b).n``,
+``[u]_t = (u_p - u_b).t``; the gap ``g = g0 + [u]_n`` (g0: the model's initial gap, e.g. the
+punch profile's, nodal interpolant). With ``k = E / h`` of each side (E: :func:`~verification.model.nitsche_modulus`,
 h: the cell height normal to the interface) the weights are ``w_b = k_p / (k_b + k_p)``,
 ``w_p = k_b / (k_b + k_p)`` and the Nitsche parameter ``gamma = gamma0 k_b k_p / (k_b + k_p)``
 (the series stiffness of the two sides, the constant of the trace inequality of the
@@ -44,11 +45,8 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import Any
 
-import numpy as np
 import ufl
 from dolfinx import fem
-
-from hybrid import ProfileKind, PunchCase
 
 from . import _compat as C
 from .meshing import BLOCK, INTERFACE, PUNCH
@@ -67,16 +65,14 @@ class Law(str, Enum):
     TIED = "tied"
 
 
-def contact_law(case: PunchCase, stick: bool) -> Law:
-    """mu = 0: FRICTIONLESS; finite mu: COULOMB; mu = inf: TIED for a flat punch unless
-    ``stick``, else STICK (a curved punch must be free to lose contact)."""
-    if case.mu == 0.0:
+def contact_law(mu: float, tie: bool) -> Law:
+    """mu = 0: FRICTIONLESS; finite mu: COULOMB; mu = inf: TIED if ``tie`` (a flat punch
+    without the ``stick`` option), else STICK (a curved interface must be free to open)."""
+    if mu == 0.0:
         return Law.FRICTIONLESS
-    if not math.isinf(case.mu):
+    if not math.isinf(mu):
         return Law.COULOMB
-    if case.profile.kind is ProfileKind.FLAT and not stick:
-        return Law.TIED
-    return Law.STICK
+    return Law.TIED if tie else Law.STICK
 
 
 def _voigt_strain(u):
@@ -122,8 +118,12 @@ class NitscheForms:
     ``exact`` (the :class:`Variant` of the exact law), ``fixed`` (that of the fixed-point law;
     COULOMB and STICK only, else None) and the interface functionals ``contact_force``
     (integral of lambda_n), ``tangential_force``, ``contact_length``, ``slip_length`` and
-    ``stick_length`` (None where the law has no such zone); UFL expressions ``stress`` and
-    ``displacement`` of each cell's own body.
+    ``stick_length`` (None where the law has no such zone; ``zones``: their integrands, the
+    UFL indicators "contact", "slip", "stick" of the interface's quadrature points); UFL
+    expressions ``stress`` and ``displacement`` of each cell's own body, ``lam_n`` and
+    ``lam_t`` (the multipliers: the block's traction ``lam_n n + lam_t t`` on the interface;
+    ``lam_t`` None when frictionless); ``dS_contact``: the interface measure (with the
+    quadrature degree of the residual).
     """
 
     def __init__(self, model: Model, opts: NitscheOptions, law: Law, force_control: bool):
@@ -140,11 +140,10 @@ class NitscheForms:
         self.gamma0 = fem.Constant(msh, sc(opts.gamma0))
         mu = fem.Constant(msh, sc(0.0 if math.isinf(case.mu) else case.mu))
         self.g0 = fem.Function(C.scalar_space(msh, "CG", opts.degree), name="gap0")
-        w = model.w
-        self.g0.interpolate(lambda x: case.profile.gap(np.minimum(np.abs(x[0]), w), w))
+        self.g0.interpolate(model.initial_gap)
         dS = ufl.Measure("dS", domain=msh, subdomain_data=model.facet_tags,
                          metadata={"quadrature_degree": opts.interface_quadrature_degree})
-        self._dSc = dS(INTERFACE)
+        self.dS_contact = dS(INTERFACE)
         kb = fem.Constant(msh, sc(model.Eb)) / model.block_side(model.hcell)
         kp = fem.Constant(msh, sc(model.Ep)) / model.punch_side(model.hcell)
         self._w_b, self._w_p = kp / (kb + kp), kb / (kb + kp)
@@ -156,6 +155,7 @@ class NitscheForms:
         Pn = self._P_n(u)
         Pt = self._traction(u)[1] + self._gamma * (self._jumps(u)[1] - self._jumps(self.u_old)[1])
         terms = _law_terms(law, Pn, Pt, self._P_n(self.u_k), mu)
+        self.lam_n, self.lam_t = terms.lam_n, terms.lam_t
         symmetric = opts.theta == 1.0
         potential = law in (Law.FRICTIONLESS, Law.TIED) and symmetric
         self.exact = self._variant(self._residual(terms.lam_n, terms.lam_t),
@@ -176,13 +176,15 @@ class NitscheForms:
         m = self.model
         zp, zb = split(z)
         s = self._w_b * m.block_side(_sig(zb, m.Db)) + self._w_p * m.punch_side(_sig(zp, m.Dp))
-        return s[1], s[2]
+        n = m.normal
+        tr = ufl.as_vector([s[0] * n[0] + s[2] * n[1], s[2] * n[0] + s[1] * n[1]])
+        return ufl.dot(tr, n), ufl.dot(tr, m.tangent)
 
     def _jumps(self, z):
         """([z]_n, [z]_t): punch minus block (continuous fields: either side)."""
         zp, zb = split(z)
         j = (zp - zb)("+")
-        return j[1], j[0]
+        return ufl.dot(j, self.model.normal), ufl.dot(j, self.model.tangent)
 
     def _P_n(self, z):
         return self._traction(z)[0] + self._gamma * (self.g0("+") + self._jumps(z)[0])
@@ -203,7 +205,7 @@ class NitscheForms:
         Rc = (lam_n * (theta * sn_v + gamma * jn_v) - theta * sn_u * sn_v) / gamma
         if lam_t is not None:
             Rc = Rc + (lam_t * (theta * st_v + gamma * jt_v) - theta * st_u * st_v) / gamma
-        return self._bulk(u, v) + Rc * self._dSc
+        return self._bulk(u, v) + Rc * self.dS_contact
 
     def _energy(self, terms, tangential: bool):
         """1/2 a(u, u) + the interface terms whose derivative is the theta = 1 residual."""
@@ -211,7 +213,7 @@ class NitscheForms:
         dens = terms.psi_n - 0.5 * sn_u ** 2
         if tangential:
             dens = dens + terms.psi_t - 0.5 * st_u ** 2
-        return fem.form(0.5 * self._bulk(self.u, self.u) + dens / self._gamma * self._dSc)
+        return fem.form(0.5 * self._bulk(self.u, self.u) + dens / self._gamma * self.dS_contact)
 
     def _variant(self, F, energy) -> Variant:
         R = ufl.replace(F, {self._v: self._w_top})
@@ -221,23 +223,24 @@ class NitscheForms:
                        dR, energy)
 
     def _functionals(self, terms, Pn, Pt, mu) -> None:
-        dSc, law = self._dSc, self.law
+        dSc, law = self.dS_contact, self.law
         one = fem.Constant(self.model.msh, C.ScalarType(1.0))
         zero = 0.0 * one
         self.contact_force = fem.form(terms.lam_n * dSc)
         self.tangential_force = fem.form((terms.lam_t if terms.lam_t is not None else zero) * dSc)
-        self.contact_length = fem.form((one if law is Law.TIED
-                                        else ufl.conditional(ufl.lt(Pn, 0.0), one, zero)) * dSc)
-        self.slip_length = self.stick_length = None
+        contact = one if law is Law.TIED else ufl.conditional(ufl.lt(Pn, 0.0), one, zero)
+        zones = {"contact": contact, "slip": None, "stick": None}
         if law is Law.COULOMB:
             r = -mu * terms.lam_n
             in_contact = ufl.lt(Pn, 0.0)
-            self.slip_length = fem.form(
-                ufl.conditional(ufl.And(in_contact, ufl.gt(abs(Pt), r)), one, zero) * dSc)
-            self.stick_length = fem.form(
-                ufl.conditional(ufl.And(in_contact, ufl.le(abs(Pt), r)), one, zero) * dSc)
+            zones["slip"] = ufl.conditional(ufl.And(in_contact, ufl.gt(abs(Pt), r)), one, zero)
+            zones["stick"] = ufl.conditional(ufl.And(in_contact, ufl.le(abs(Pt), r)), one, zero)
         elif law is not Law.FRICTIONLESS:
-            self.stick_length = self.contact_length
+            zones["stick"] = contact
+        self.zones = zones
+        self.contact_length, self.slip_length, self.stick_length = (
+            None if zones[k] is None else fem.form(zones[k] * dSc)
+            for k in ("contact", "slip", "stick"))
 
 
 @dataclass(frozen=True, eq=False)

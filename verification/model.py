@@ -32,14 +32,20 @@ from .meshing import (BLOCK, BLOCK_FREE, BOTTOM, FAR_SIDE, INTERFACE, PUNCH, PUN
 __all__ = ["Model", "nitsche_modulus", "split"]
 
 
-def nitsche_modulus(D: np.ndarray) -> float:
-    """The modulus E of one side in the Nitsche parameter: the largest eigenvalue of the
-    traction stiffness ``D[1:, 1:]`` (rows/columns sigma_y, tau_xy), i.e.
-    ``sup |sigma(e) n|^2 / (e.D e)`` for n = e_y, the constant of the trace inequality behind
-    the Nitsche stability condition. (For an isotropic body it is lambda + 2 mu; for the
-    shear-soft orthotropic blocks it is far below max(E_a, E_b), which would over-penalize by
-    up to ~500 times.)"""
-    return float(np.linalg.eigvalsh(np.asarray(D, float)[1:, 1:]).max())
+def nitsche_modulus(D: np.ndarray, normals=((0.0, 1.0),)) -> float:
+    """The modulus E of one side in the Nitsche parameter: the constant of the trace
+    inequality behind the Nitsche stability condition, ``sup |sigma(e) n|^2 / (e.D e)`` =
+    the largest eigenvalue of ``N D N^T`` (``N``: the 2 x 3 Voigt traction operator of the
+    unit normal n), maximized over ``normals`` (k, 2). For n = e_y (the default, the punch)
+    it is the largest eigenvalue of ``D[1:, 1:]`` (rows/columns sigma_y, tau_xy); for an
+    isotropic body lambda + 2 mu at any n; for the shear-soft orthotropic blocks it is far
+    below max(E_a, E_b), which would over-penalize by up to ~500 times."""
+    D = np.asarray(D, float)
+    n = np.atleast_2d(np.asarray(normals, float))
+    N = np.zeros((len(n), 2, 3))
+    N[:, 0, 0] = N[:, 1, 2] = n[:, 0]
+    N[:, 1, 1] = N[:, 0, 2] = n[:, 1]
+    return float(np.linalg.eigvalsh(np.einsum("kij,jl,kml->kim", N, D, N)).max())
 
 
 def split(u):
@@ -52,7 +58,11 @@ class Model:
 
     ``width``: the loaded width of the punch face in the model (w half, 2 w full);
     ``top``: the platen displacement u_y (a Constant, negative pressing down), the value of
-    the Dirichlet condition on the punch top; ``top_dofs``: its dofs.
+    the Dirichlet condition on the punch top; ``top_dofs``: its dofs. ``normal`` /
+    ``tangent``: the interface's unit normal n (the block's outward normal, e_y here) and
+    tangent t as UFL vectors; :meth:`initial_gap`: g0 at interface points. Another scene
+    (:class:`verification.pin.PinModel`) sets its own mesh, tags, n, t, g0, driver and
+    supports and shares the rest (:meth:`_discretize`, the side selectors, unused dofs).
     """
 
     def __init__(self, case: PunchCase, params: MeshParams, degree: int, comm):
@@ -66,28 +76,7 @@ class Model:
         grid = build_grid(g.half_width, g.punch_height, g.block_width, g.block_depth, params,
                           full=self.full)
         self.grid = grid
-        if comm.rank == 0:
-            cells, nodes = grid.cells, grid.nodes
-        else:
-            cells = np.empty((0, grid.cells.shape[1]), np.int64)
-            nodes = np.empty((0, 2), np.float64)
-        msh = C.create_mesh(comm, cells, nodes, grid.quad)
-        self.msh = msh
-        tdim, fdim = 2, 1
-        msh.topology.create_connectivity(fdim, tdim)
-        msh.topology.create_connectivity(tdim, fdim)
-        msh.topology.create_connectivity(0, tdim)
         tol = 1e-10 * max(g.block_width, g.block_depth, g.punch_height)
-        cmap = msh.topology.index_map(tdim)
-        self.n_owned_cells = cmap.size_local
-        self.num_cells_global = cmap.size_global
-        nloc = cmap.size_local + cmap.num_ghosts
-        block_cells = dmesh.locate_entities(msh, tdim, lambda x: x[1] <= tol)
-        body = np.full(nloc, PUNCH, dtype=np.int32)
-        body[block_cells] = BLOCK
-        self.body = body
-        self.cell_tags = dmesh.meshtags(msh, tdim, np.arange(nloc, dtype=np.int32), body)
-
         w, Hp, L, D = g.half_width, g.punch_height, g.block_width, g.block_depth
         markers = {
             INTERFACE: lambda x: (np.abs(x[1]) <= tol) & (np.abs(x[0]) <= w + tol),
@@ -99,6 +88,41 @@ class Model:
         }
         if not self.full:
             markers[SYMMETRY] = lambda x: np.abs(x[0]) <= tol
+        self._mesh(grid.cells, grid.nodes, grid.quad, lambda x: x[1] <= tol, markers)
+        msh = self.msh
+        self.anchor_vertices = dmesh.locate_entities(
+            msh, 0, lambda x: (np.abs(x[0]) <= tol) & (np.abs(x[1] - Hp) <= tol))
+        self.t_mesh = time.perf_counter() - t0
+
+        self.normal = ufl.as_vector((0.0, 1.0))
+        self.tangent = ufl.as_vector((1.0, 0.0))
+        # cell height normal to the interface (y-extent), the h of the Nitsche parameter
+        ys = msh.geometry.x[:, 1][C.geometry_dofmap(msh)]
+        self._discretize(degree, case.punch, case.block, ys.max(axis=1) - ys.min(axis=1))
+
+    def _mesh(self, cells: np.ndarray, nodes: np.ndarray, quad: bool, block_marker,
+              markers: dict) -> None:
+        """The dolfinx mesh of the numpy grid (given on rank 0, distributed), the cell tags
+        (BLOCK where ``block_marker`` holds at all of a cell's vertices, else PUNCH) and the
+        facet tags ``{tag: marker}`` (the tagged lines may meet only at vertices)."""
+        comm = self.comm
+        if comm.rank != 0:
+            cells = np.empty((0, cells.shape[1]), np.int64)
+            nodes = np.empty((0, 2), np.float64)
+        msh = C.create_mesh(comm, cells, nodes, quad)
+        self.msh = msh
+        tdim, fdim = 2, 1
+        msh.topology.create_connectivity(fdim, tdim)
+        msh.topology.create_connectivity(tdim, fdim)
+        msh.topology.create_connectivity(0, tdim)
+        cmap = msh.topology.index_map(tdim)
+        self.n_owned_cells = cmap.size_local
+        self.num_cells_global = cmap.size_global
+        nloc = cmap.size_local + cmap.num_ghosts
+        body = np.full(nloc, PUNCH, dtype=np.int32)
+        body[dmesh.locate_entities(msh, tdim, block_marker)] = BLOCK
+        self.body = body
+        self.cell_tags = dmesh.meshtags(msh, tdim, np.arange(nloc, dtype=np.int32), body)
         facets, values = [], []
         self.facets = {}
         for tag, fn in markers.items():
@@ -110,36 +134,45 @@ class Model:
         v_all = np.concatenate(values)
         order = np.argsort(f_all, kind="stable")
         f_all, v_all = f_all[order], v_all[order]
-        # the tagged lines meet only at vertices, never share a facet
         uniq, first = np.unique(f_all, return_index=True)
         self.facet_tags = dmesh.meshtags(msh, fdim, uniq.astype(np.int32), v_all[first])
-        self.anchor_vertices = dmesh.locate_entities(
-            msh, 0, lambda x: (np.abs(x[0]) <= tol) & (np.abs(x[1] - Hp) <= tol))
-        self.t_mesh = time.perf_counter() - t0
 
+    def _discretize(self, degree: int, punch, block, height: np.ndarray,
+                    normals=((0.0, 1.0),)) -> None:
+        """Spaces, the block indicator, the Nitsche cell size h (``height``: per local cell),
+        materials (:class:`hybrid.Material` of each body; their Nitsche moduli maximized over
+        the interface ``normals``), the driver and the supports; after the mesh, ``body``,
+        the tags and the facets are set."""
+        msh = self.msh
         self.degree = degree
         self.W = C.vector_space(msh, degree, 4)
         Q0 = C.scalar_space(msh, "DG", 0)
         cell_dof = C.dofmap_array(Q0)[:, 0]  # DG0: one dof per local cell (not cell-ordered)
         self.chi = fem.Function(Q0, name="block_indicator")
-        self.chi.x.array[cell_dof] = (body == BLOCK).astype(float)
+        self.chi.x.array[cell_dof] = (self.body == BLOCK).astype(float)
         self.chi.x.scatter_forward()
-        # cell height normal to the interface (y-extent), the h of the Nitsche parameter
-        ys = msh.geometry.x[:, 1][C.geometry_dofmap(msh)]
         self.hcell = fem.Function(Q0, name="cell_height")
-        self.hcell.x.array[cell_dof] = ys.max(axis=1) - ys.min(axis=1)
+        self.hcell.x.array[cell_dof] = height
         self.hcell.x.scatter_forward()
 
         sc = C.ScalarType
-        self.Dp = fem.Constant(msh, np.asarray(case.punch.stiffness, dtype=sc))
-        self.Db = fem.Constant(msh, np.asarray(case.block.stiffness, dtype=sc))
-        self.Ep = nitsche_modulus(case.punch.stiffness)
-        self.Eb = nitsche_modulus(case.block.stiffness)
+        self.Dp = fem.Constant(msh, np.asarray(punch.stiffness, dtype=sc))
+        self.Db = fem.Constant(msh, np.asarray(block.stiffness, dtype=sc))
+        self.Ep = nitsche_modulus(punch.stiffness, normals)
+        self.Eb = nitsche_modulus(block.stiffness, normals)
         self.top = fem.Constant(msh, sc(0.0))
         self.dx = ufl.Measure("dx", domain=msh, subdomain_data=self.cell_tags)
         self.unused = self._unused_dofs()
-        self.top_dofs = self._facet_dofs(TOP, 1)
+        self.top_dofs = self._driver_dofs()
         self.bcs = self._supports(self.top)
+
+    def initial_gap(self, x: np.ndarray) -> np.ndarray:
+        """The initial normal gap g0 at points x (3, n) of the interface: the punch profile's."""
+        return self.case.profile.gap(np.minimum(np.abs(x[0]), self.w), self.w)
+
+    def _driver_dofs(self) -> np.ndarray:
+        """The dofs the driver's displacement ``top`` prescribes: the punch top's u_y."""
+        return self._facet_dofs(TOP, 1)
 
     def block_side(self, expr):
         """The value of ``expr`` on the block cell of an interface facet."""

@@ -80,7 +80,7 @@ def solve_punch(case: PunchCase, options: NitscheOptions | dict | None = None,
 
 def _solve(case: PunchCase, opts: NitscheOptions, params: MeshParams, delta, comm):
     t_start = time.perf_counter()
-    law = contact_law(case, opts.stick)
+    law = contact_law(case.mu, case.profile.kind is ProfileKind.FLAT and not opts.stick)
     force_control = case.load.control is Control.FORCE
     model = Model(case, params, opts.degree, comm)
     t_setup0 = time.perf_counter()

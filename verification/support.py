@@ -1,20 +1,26 @@
-"""Which cases :func:`verification.solve_punch` can solve: one check, before any work.
+"""Which cases :mod:`verification` can solve: one check, before any work.
 
 :func:`check_supported` refuses, with :class:`~verification.UnsupportedCase` naming what is
 missing, every case the Nitsche solver does not model. Anything it does not know is refused
-by default: a scene other than :class:`hybrid.PunchCase`, a load that is not one
+by default: a scene other than :class:`hybrid.PunchCase` (:func:`verification.solve_punch`)
+and :class:`hybrid.PinCase` (:func:`verification.solve_pin`), a load that is not one
 :class:`hybrid.Load` (load histories), and any field of the case or of its geometry, load
 or profile that this module does not list, unless it still has its default value. A new
 hybrid feature therefore fails here at once until the solver and this list learn it.
 
-What is supported: flat, rounded and cylinder profiles; displacement and force control;
-mu = 0, finite Coulomb friction, mu = inf (tied for a flat punch, full stick where in
-contact for curved profiles); any Material (plane strain or stress, any fiber angle); the
-half model for mirror-symmetric materials and the full model otherwise. The case's
+What is supported for the punch: flat, rounded and cylinder profiles; displacement and force
+control; mu = 0, finite Coulomb friction, mu = inf (tied for a flat punch, full stick where
+in contact for curved profiles); any Material (plane strain or stress, any fiber angle); the
+half model for mirror-symmetric materials and the full model otherwise. For the pin: any
+radius, clearance, plate size and core, displacement and force control, mu = 0 or finite
+Coulomb friction, rollers or a clamped reacted edge, any Material of plate and pin - on the
+half model only (a plate symmetric about the load axis, model "auto" or "half"; the full
+model of off-axis plates needs a rigid core free in y, which is not modelled). The case's
 ``mesh`` and ``solver`` fields are hybrid's own discretization settings and are ignored.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import MISSING, fields
 
 import hybrid
@@ -29,10 +35,13 @@ _KNOWN_FIELDS = {
     "Geometry": {"half_width", "punch_height", "block_width", "block_depth", "model"},
     "Load": {"control", "value"},
     "Profile": {"kind", "radius"},
+    "PinCase": {"plate", "pin", "radius", "clearance", "mu", "width", "edge_distance", "length",
+                "model", "reacted_edge", "core", "mesh", "load", "solver", "name"},
 }
 _KINDS = {"flat", "rounded", "cylinder"}
 _CONTROLS = {"displacement", "force"}
 _MODELS = {"auto", "half", "full"}
+_EDGES = {"rollers", "clamped"}
 
 
 def _default(f):
@@ -61,11 +70,21 @@ def _value(x) -> str:
 def check_supported(case) -> None:
     """Raise :class:`~verification.UnsupportedCase` if ``case`` uses anything the Nitsche
     solver does not model (see the module docstring); return ``None`` otherwise."""
-    if not isinstance(case, hybrid.PunchCase):
-        raise UnsupportedCase([f"scenes other than hybrid.PunchCase (got {type(case).__name__})"],
-                              what="this scene")
-    missing = _unknown_fields(case, "PunchCase", "case")
-    for name in ("block", "punch"):
+    if isinstance(case, hybrid.PinCase):
+        missing = _pin_missing(case)
+    elif isinstance(case, hybrid.PunchCase):
+        missing = _punch_missing(case)
+    else:
+        raise UnsupportedCase([f"scenes other than hybrid.PunchCase and hybrid.PinCase (got "
+                               f"{type(case).__name__})"], what="this scene")
+    if missing:
+        raise UnsupportedCase(missing, what=f"case {case.name or case.key()}")
+
+
+def _common_missing(case, spec: str, materials: tuple) -> list[str]:
+    """Unknown fields, materials that are not hybrid.Material, loads other than one Load."""
+    missing = _unknown_fields(case, spec, "case")
+    for name in materials:
         m = getattr(case, name)
         if not isinstance(m, hybrid.Material):
             missing.append(f"{name} materials other than hybrid.Material (got {type(m).__name__})")
@@ -77,6 +96,26 @@ def check_supported(case) -> None:
         missing += _unknown_fields(load, "Load", "load")
         if _value(getattr(load, "control", None)) not in _CONTROLS:
             missing.append(f"load control {_value(load.control)!r}")
+    return missing
+
+
+def _pin_missing(case) -> list[str]:
+    missing = _common_missing(case, "PinCase", ("plate", "pin"))
+    if _value(getattr(case, "model", None)) not in _MODELS:
+        missing.append(f"model {_value(case.model)!r}")
+    elif case.full_model:
+        missing.append("the full pin model (an off-axis plate, a transverse load or model "
+                       f"'full'; here plate angle {case.plate.angle} deg, model "
+                       f"{_value(case.model)!r}): only the half model is modelled")
+    if math.isinf(case.mu):
+        missing.append("a bonded pin (mu = inf)")
+    if _value(getattr(case, "reacted_edge", None)) not in _EDGES:
+        missing.append(f"reacted edge {_value(case.reacted_edge)!r}")
+    return missing
+
+
+def _punch_missing(case) -> list[str]:
+    missing = _common_missing(case, "PunchCase", ("block", "punch"))
     profile = case.profile
     if type(profile) is not hybrid.Profile or _value(getattr(profile, "kind", None)) not in _KINDS:
         missing.append(f"punch profile {_value(getattr(profile, 'kind', profile))!r}")
@@ -89,5 +128,4 @@ def check_supported(case) -> None:
         missing += _unknown_fields(geometry, "Geometry", "geometry")
         if _value(getattr(geometry, "model", None)) not in _MODELS:
             missing.append(f"geometry model {_value(geometry.model)!r}")
-    if missing:
-        raise UnsupportedCase(missing, what=f"case {case.name or case.key()}")
+    return missing

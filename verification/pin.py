@@ -1,0 +1,313 @@
+""":func:`solve_pin`: a :class:`hybrid.PinCase` (the pin-loaded hole) through the Nitsche model.
+
+The model (:class:`PinModel`): the shared-interface triangle mesh of
+:mod:`verification.pin_meshing` (hybrid's nodes; pin and plate share the hole circle, the
+clearance enters as the initial gap g0), the two-body field ``(u_pin, u_plate)`` of
+:class:`verification.model.Model` with the pin as its "punch" and the plate as its "block",
+and the radial normal ``n = -e_r`` (the plate's outward normal on the hole, into the pin),
+tangent ``t = e_theta``. The Nitsche forms, friction and the load path are the punch's
+(:mod:`verification.forms`, :mod:`verification.nonlinear`): the gap ``g0 + [u]_n`` with
+``[u]_n = n.(u_pin - u_plate)`` is hybrid's linearised gap. The Nitsche cell size h is the
+radial extent of a cell; the moduli are maximized over the normals of the hole.
+
+Supports, as hybrid's half model: ``u_y = 0`` on y = 0 (both bodies), the reacted edge
+``x = -length`` on rollers (``u_x = 0``; clamped: also u_y), and the pin's rigid core (the
+cells of the core square of half-size ``core R``): ``u_y = 0`` and ``u_x`` = the core
+displacement, the driver of the load path. Displacement control prescribes it; force control
+makes it one more unknown, bordered as the punch's platen displacement
+(:class:`verification.nonlinear.PathSolver`), with the core's reaction on the half model
+equal to ``P / 2 = R sigma_b``. With clearance the contact grows with the load (the steps
+are uniform in sqrt(load), a displacement-controlled trial step first establishes the
+contact under force control); at neat fit the problem is scale free (one step by default).
+
+The full model (off-axis plates, transverse loads) and load histories are not modelled
+(:func:`verification.check_supported` refuses them).
+"""
+from __future__ import annotations
+
+import time
+from contextlib import contextmanager
+from dataclasses import replace
+from unittest import mock
+
+import numpy as np
+import ufl
+from mpi4py import MPI
+from petsc4py import PETSc
+from dolfinx import fem
+from dolfinx import mesh as dmesh
+
+import hybrid
+from hybrid import Control, PinCase
+from hybrid._validate import integer
+from hybrid.scenes import pin as hybrid_pin
+from hybrid.scenes.pin import HoleDistribution, ReactedEdge, _polar
+
+from . import _compat as C
+from ._logging import quiet_jit
+from .forms import Law, NitscheForms, contact_law
+from .meshing import BLOCK, INTERFACE, SYMMETRY
+from .model import Model
+from .nonlinear import PathSolver
+from .options import NitscheOptions
+from .pin_meshing import build_pin_grid
+from .pin_result import PinVerificationResult
+from .solver import _allreduce, _evaluate
+from .support import check_supported
+
+__all__ = ["PinModel", "solve_pin", "hybrid_on_shared_interface"]
+
+#: facet tag of the reacted edge x = -length
+REACTED = 8
+#: angles at which the Nitsche moduli are maximized (the hole's normals)
+_NORMAL_SAMPLES = 181
+
+
+class PinModel(Model):
+    """Mesh, tags, spaces, materials and supports of a pin case on the half model.
+
+    ``grid``: the :class:`~verification.pin_meshing.PinGrid`; ``core_cells``: the local
+    cells of the rigid core; ``top``: the core displacement u_x (a Constant, > 0 pushing),
+    the driver (``top_dofs``: the core's u_x dofs).
+    """
+
+    def __init__(self, case: PinCase, level: int, degree: int, comm):
+        self.case = case
+        self.full = False
+        self.comm = comm
+        t0 = time.perf_counter()
+        grid = build_pin_grid(case, level)
+        self.grid = grid
+        R, L = case.radius, case.length
+        tol = 1e-10 * max(case.width, case.edge_distance, L)
+        a = grid.core + tol
+
+        def radius(x):
+            return np.hypot(x[0], x[1])
+
+        markers = {INTERFACE: lambda x: np.abs(radius(x) - R) <= tol,
+                   SYMMETRY: lambda x: np.abs(x[1]) <= tol,
+                   REACTED: lambda x: np.abs(x[0] + L) <= tol}
+        self._mesh(grid.cells, grid.nodes, False, lambda x: radius(x) >= R - tol, markers)
+        msh = self.msh
+        self.core_cells = dmesh.locate_entities(msh, 2, lambda x: (np.abs(x[0]) <= a)
+                                                & (np.abs(x[1]) <= a))
+        self.t_mesh = time.perf_counter() - t0
+
+        x = ufl.SpatialCoordinate(msh)
+        e_r = x / ufl.sqrt(ufl.dot(x, x))
+        self.normal = -e_r
+        self.tangent = ufl.as_vector((-e_r[1], e_r[0]))
+        xy = msh.geometry.x[:, :2][C.geometry_dofmap(msh)]
+        r = np.hypot(xy[..., 0], xy[..., 1])
+        th = np.linspace(0.0, np.pi, _NORMAL_SAMPLES)
+        self._discretize(degree, case.pin, case.plate, r.max(axis=1) - r.min(axis=1),
+                         np.column_stack([np.cos(th), np.sin(th)]))
+
+    def initial_gap(self, x: np.ndarray) -> np.ndarray:
+        """g0 at interface points x (3, n): the clearance gap of hybrid's pairs."""
+        return self.grid.initial_gap(x)
+
+    def _core_dofs(self, comp: int) -> np.ndarray:
+        return fem.locate_dofs_topological(self.W.sub(comp), 2, self.core_cells)
+
+    def _driver_dofs(self) -> np.ndarray:
+        return self._core_dofs(0)
+
+    def _supports(self, top_value) -> list:
+        """Pinned unused dofs, symmetry (u_y = 0 on y = 0), the reacted edge, the rigid core
+        (u_y = 0, u_x = ``top_value``)."""
+        W = self.W
+        zero = C.ScalarType(0.0)
+        bcs = [fem.dirichletbc(zero, self.unused[c], W.sub(c)) for c in range(4)]
+        bcs += [fem.dirichletbc(zero, self._facet_dofs(SYMMETRY, c), W.sub(c)) for c in (1, 3)]
+        held = (2, 3) if self.case.reacted_edge is ReactedEdge.CLAMPED else (2,)
+        bcs += [fem.dirichletbc(zero, self._facet_dofs(REACTED, c), W.sub(c)) for c in held]
+        bcs.append(fem.dirichletbc(zero, self._core_dofs(1), W.sub(1)))
+        bcs.append(fem.dirichletbc(top_value, self.top_dofs, W.sub(0)))
+        return bcs
+
+
+def solve_pin(case: PinCase, options: NitscheOptions | dict | None = None, *, level: int = 1,
+              comm=None, **changes) -> PinVerificationResult:
+    """Solve the pin case ``case`` with dolfinx (Nitsche contact; see the module docstring).
+
+    ``options``: :class:`~verification.NitscheOptions` (or a dict of its fields), updated by
+    keyword ``changes``; ``level``: hybrid's mesh level of the pin mesh (its nodes; 0 .. 6),
+    independent of ``case.mesh``. Unsupported cases raise
+    :class:`~verification.UnsupportedCase` at once; a load path that does not converge,
+    :class:`~verification.NitscheConvergenceError`. Collective over ``comm`` (default
+    COMM_WORLD); the result is the same on every rank.
+    """
+    check_supported(case)
+    if isinstance(options, dict):
+        options = NitscheOptions.from_dict(options)
+    opts = (options or NitscheOptions()).with_(**changes)
+    level = integer("mesh level", level, 0, 6)
+    with quiet_jit():
+        return _solve(case, opts, level, MPI.COMM_WORLD if comm is None else comm)
+
+
+def _solve(case: PinCase, opts: NitscheOptions, level: int, comm) -> PinVerificationResult:
+    t_start = time.perf_counter()
+    law = contact_law(case.mu, False)
+    force_control = case.load.control is Control.FORCE
+    model = PinModel(case, level, opts.degree, comm)
+    t_setup0 = time.perf_counter()
+    forms = NitscheForms(model, opts, law, force_control)
+    R = case.radius
+    if force_control:
+        target = case.load.value * R           # P / 2 on the half model
+        trial = target / (model.Eb + model.Ep)
+    else:
+        target, trial = None, case.load.value
+    # the path solver drives ``top = -delta * load factor``; the core moves along +x
+    path = PathSolver(model, forms, opts, case.clearance > 0.0, -trial, target,
+                      f"verification pin {case.name or case.key()}")
+    t_setup = time.perf_counter() - t_setup0
+    t_solve0 = time.perf_counter()
+    try:
+        path.run()
+    finally:
+        path.destroy()
+    t_solve = time.perf_counter() - t_solve0
+    return _result(model, forms, path, opts, level, {
+        "time_mesh": model.t_mesh, "time_setup": t_setup, "time_solve": t_solve}, t_start)
+
+
+def _facet_zones(model: PinModel, forms: NitscheForms) -> dict:
+    """Per hole facet (by increasing angle): its angles and the fractions of its quadrature
+    weight in each zone of ``forms.zones``, from the zone integrals tested with a DG0
+    function on the facet's plate cell (gathered over the ranks)."""
+    msh = model.msh
+    Q0 = C.scalar_space(msh, "DG", 0)
+    v = ufl.TestFunction(Q0)
+    dS = forms.dS_contact
+    owned = model.n_owned_cells
+    cell_dof = C.dofmap_array(Q0)[:owned, 0]
+    one = fem.Constant(msh, C.ScalarType(1.0))
+
+    def per_cell(expr) -> np.ndarray:
+        L = fem.form(expr * model.block_side(v) * dS)
+        b = C.create_vector(L)
+        with b.localForm() as bl:
+            bl.set(0.0)
+        C.assemble_vector(b, L)
+        b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        out = b.array_r[cell_dof].copy()
+        b.destroy()
+        return out
+
+    length = per_cell(one)
+    on = np.flatnonzero(length > 0.0)
+    R = model.case.radius
+    xy = msh.geometry.x[:, :2][C.geometry_dofmap(msh)[on]]
+    on_circle = np.abs(np.hypot(xy[..., 0], xy[..., 1]) - R) <= 1e-9 * R
+    angles = np.arctan2(xy[..., 1], xy[..., 0])[on_circle].reshape(len(on), 2)
+    cols = [np.sort(angles, axis=1).T]
+    for name in ("contact", "stick", "slip"):
+        zone = forms.zones[name]
+        cols.append(per_cell(zone)[on] / length[on] if zone is not None
+                    else np.full(len(on), np.nan))
+    local = np.vstack([cols[0], *cols[1:]]).T
+    rows = model.comm.allgather(local)
+    table = np.vstack(rows)
+    table = table[np.argsort(table[:, 0])]
+    keys = ("theta_lo", "theta_hi", "contact", "stick", "slip")
+    out = {k: table[:, i] for i, k in enumerate(keys)}
+    out["theta_lo"], out["theta_hi"] = np.degrees(out["theta_lo"]), np.degrees(out["theta_hi"])
+    return out
+
+
+def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: NitscheOptions,
+            level: int, times: dict, t_start: float) -> PinVerificationResult:
+    t_post0 = time.perf_counter()
+    comm, law, case = model.comm, forms.law, model.case
+
+    def total(form) -> float:
+        return comm.allreduce(float(fem.assemble_scalar(form)), op=MPI.SUM)
+
+    reaction = total(forms.exact.reaction)
+    n, t = model.normal, model.tangent
+    traction_x = forms.lam_n * n[0] + (forms.lam_t * t[0] if forms.lam_t is not None else 0.0)
+    contact_force = total(fem.form(traction_x * forms.dS_contact))
+    R = case.radius
+    bearing = reaction / R
+    facets = _facet_zones(model, forms)
+    span = facets["theta_hi"] - facets["theta_lo"]
+
+    def measure(name: str) -> float:
+        return float(np.sum(facets[name] * span))
+
+    frictionless = law is Law.FRICTIONLESS
+    S = C.dg_vector_space(model.msh, opts.degree, 3)
+    sigma = fem.Function(S, name="stress")
+    sigma.interpolate(C.expression(forms.stress, S))
+    sigma.x.scatter_forward()
+
+    def stress_at(points: np.ndarray) -> np.ndarray:
+        return _evaluate(model, sigma, points)
+
+    th = model.grid.theta
+    if opts.degree == 2:
+        th = np.sort(np.concatenate([th, 0.5 * (th[1:] + th[:-1])]))
+    # points on the hole polygon (the facet midpoints lie on its chords)
+    nodes = model.grid.nodes[model.grid.hole]
+    pts = np.array([np.interp(th, model.grid.theta, nodes[:, k]) for k in (0, 1)]).T
+    polar = _polar(stress_at(pts), np.arctan2(pts[:, 1], pts[:, 0])) / bearing
+    hole = HoleDistribution(np.degrees(th), polar[:, 0], polar[:, 2], polar[:, 1])
+    t_post = time.perf_counter() - t_post0
+
+    ndofs, free = model.count_free_dofs()
+    steps = path.steps
+    stats = {
+        "dofs": ndofs, "free_dofs": free, "cells": int(model.num_cells_global),
+        "h_min": model.grid.h_min, "hole_facets": int(len(model.grid.theta) - 1),
+        "nitsche_modulus": {"plate": model.Eb, "pin": model.Ep},
+        "newton_iterations": [s.iterations for s in steps],
+        "load_factors": [s.load for s in steps],
+        "friction_strategy": [s.strategy for s in steps],
+        "fixed_point_updates": [s.fixed_point_updates for s in steps],
+        "step_cuts": path.cuts, "linear_solves": path.linear_solves, "mpi_size": comm.size,
+        **times, "time_post": t_post, "time_total": time.perf_counter() - t_start,
+    }
+    options = {**opts.to_dict(), "level": level, "law": law.value, "model": "half",
+               "steps_nominal": path.nominal,
+               "quadrature_degree": opts.interface_quadrature_degree,
+               "dolfinx": ".".join(map(str, C.DOLFINX_VERSION))}
+    res = PinVerificationResult(
+        case=case, bearing_stress=bearing, reaction=reaction, contact_force=contact_force,
+        contact_half_angle=measure("contact"),
+        stick_angle=float("nan") if frictionless else measure("stick"),
+        slip_angle=float("nan") if frictionless else measure("slip"),
+        hole=hole, facets=facets, core_displacement=float(model.top.value), stats=stats,
+        options=options, _stress_at=stress_at)
+    res._fields = {"model": model, "forms": forms, "sigma": sigma}
+    return res
+
+
+@contextmanager
+def _shared_interface_meshes():
+    """While active, hybrid's pin scene meshes every case at neat fit (the pin of radius R
+    centred in the hole) with the case's clearance only in the pairs' initial gaps."""
+    build = hybrid_pin.build_pin_mesh
+
+    def shared(radius, clearance, *args, **kwargs):
+        neat = build(radius, 0.0, *args, **kwargs)
+        if clearance == 0.0:
+            return neat
+        gap = build(radius, clearance, *args, **kwargs).gap
+        return replace(neat, gap=gap)
+
+    with mock.patch.object(hybrid_pin, "build_pin_mesh", shared):
+        yield
+
+
+def hybrid_on_shared_interface(case: PinCase) -> hybrid.PinResult:
+    """:func:`hybrid.solve_pin` on the geometry of :func:`solve_pin`: the pin of radius R
+    (not ``R - clearance``) sharing the hole circle, the clearance only in the initial gap.
+    Against :func:`hybrid.solve_pin` of the same case it measures the O(clearance / R)
+    geometric difference of the two models. (hybrid has no option for this: its mesh
+    builder is swapped for the duration of the solve, in this process only.)"""
+    with _shared_interface_meshes():
+        return hybrid.solve_pin(case)

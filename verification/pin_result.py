@@ -1,0 +1,91 @@
+"""The result of :func:`verification.solve_pin` (plain numpy; no dolfinx import here)."""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Callable, Optional
+
+import numpy as np
+
+from hybrid import PinCase
+from hybrid.results import jsonable
+from hybrid.scenes.pin import HoleDistribution
+
+__all__ = ["PinVerificationResult"]
+
+
+@dataclass(eq=False)
+class PinVerificationResult:
+    """A converged displacement-based (Nitsche contact) solution of a :class:`hybrid.PinCase`
+    on the half model, in the terms of :class:`hybrid.PinResult` where they exist.
+
+    Identical on every MPI rank. Angles in degrees from the bearing direction +x;
+    stresses tension positive.
+
+    ``bearing_stress``: P / (2 R) with P the pin load of the whole joint (twice the half
+        model's ``reaction``).
+    ``reaction``: the force the rigid core exerts on the pin along +x on the half model (the
+        assembled residual at the core's u_x dofs; > 0 pushing).
+    ``contact_force``: the x-force the pin exerts on the plate, the integral of the plate's
+        Nitsche traction ``lam_n n + lam_t t`` over the hole (equals ``reaction`` at
+        convergence).
+    ``hole``: :class:`hybrid.HoleDistribution` of the plate on the hole edge, divided by the
+        bearing stress: the plate's own (exactly interpolated) stress at the hole nodes (plus
+        the facet midpoints for degree 2), averaged over the plate cells touching each point,
+        in polar components (``sigma_rr``, ``tau_rt`` from the stress field, not from the
+        multipliers).
+    ``contact_half_angle``, ``stick_angle``, ``slip_angle``: the angular measure of the
+        contact, stick and slip sets of the interface quadrature points (``stick_angle`` and
+        ``slip_angle`` NaN when frictionless); with a contact arc ``[0, a]`` and a stick zone
+        round theta = 0 they are its half angle and the stick / slip arc lengths.
+    ``facets``: per hole facet by increasing angle, ``theta_lo``, ``theta_hi`` and the
+        fractions ``contact``, ``stick``, ``slip`` of its quadrature weight in each zone (the
+        arcs, e.g. to check that they are contiguous).
+    ``core_displacement``: the core's u_x (length). ``stats``, ``options``: as for
+        :class:`~verification.VerificationResult`.
+    """
+
+    case: PinCase
+    bearing_stress: float
+    reaction: float
+    contact_force: float
+    contact_half_angle: float
+    stick_angle: float
+    slip_angle: float
+    hole: HoleDistribution
+    facets: dict
+    core_displacement: float
+    stats: dict
+    options: dict
+    _stress_at: Optional[Callable[[np.ndarray], np.ndarray]] = field(default=None, repr=False)
+
+    def sigma_tt_at(self, theta_deg: float) -> float:
+        """The hole-edge hoop stress / bearing stress at the hole point nearest ``theta_deg``."""
+        return float(self.hole.sigma_tt[np.argmin(np.abs(self.hole.theta - theta_deg))])
+
+    def stress_at(self, points: np.ndarray) -> np.ndarray:
+        """Plate stresses ``[sigma_x, sigma_y, tau_xy]`` (n, 3) (stress units) at points (n, 2)
+        of the half model (the pin's where no plate cell contains the point; NaN outside).
+        Collective in MPI."""
+        if self._stress_at is None:
+            raise RuntimeError("this result no longer holds its finite element fields")
+        pts = np.asarray(points, float)
+        if pts.ndim != 2 or pts.shape[1] != 2:
+            raise ValueError(f"points must have shape (n, 2), got {pts.shape}")
+        return self._stress_at(pts)
+
+    def to_dict(self) -> dict:
+        """Plain data (JSON-able)."""
+        return jsonable({
+            "case": self.case.to_dict(), "options": self.options,
+            "bearing_stress": self.bearing_stress, "reaction": self.reaction,
+            "contact_force": self.contact_force, "contact_half_angle": self.contact_half_angle,
+            "stick_angle": self.stick_angle, "slip_angle": self.slip_angle,
+            "hole": self.hole.to_dict(), "peaks": self.hole.peaks(),
+            "facets": {k: np.asarray(v).tolist() for k, v in self.facets.items()},
+            "core_displacement": self.core_displacement, "stats": self.stats,
+        })
+
+    def to_json(self, path) -> None:
+        with open(path, "w") as f:
+            json.dump(self.to_dict(), f, indent=1)
