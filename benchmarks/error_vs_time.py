@@ -69,7 +69,7 @@ def _run(method: str, case, level: int):
     return wall, split, res.surface.x, res.surface.sigma_y, tau, load
 
 
-def _richardson(values: list[np.ndarray]) -> tuple[np.ndarray, float]:
+def richardson(values: list[np.ndarray]) -> tuple[np.ndarray, float]:
     """Extrapolated values from the three finest (h halving) and the observed order."""
     f0, f1, f2 = (np.asarray(v, float) for v in values[-3:])
     d1, d2 = np.abs(f1 - f0).max(), np.abs(f2 - f1).max()
@@ -106,9 +106,9 @@ def main(argv=None) -> None:
             ref_p = rigid_flat_punch_pressure(xp)
             order = {}
         else:
-            ref_p, p_p = _richardson([r[2] for r in fine])
-            ref_tau, p_tau = _richardson([np.array([r[3]]) for r in fine])
-            ref_load, p_load = _richardson([np.array([r[4]]) for r in fine])
+            ref_p, p_p = richardson([r[2] for r in fine])
+            ref_tau, p_tau = richardson([np.array([r[3]]) for r in fine])
+            ref_load, p_load = richardson([np.array([r[4]]) for r in fine])
             order = {"pressure": p_p, "tau": p_tau, "load": p_load}
             print(f"Richardson orders (hybrid ps4, finest three): {order}")
         for (method, level), (wall, split, p, tau, load) in runs.items():
@@ -132,7 +132,7 @@ def main(argv=None) -> None:
     print(f"wrote {args.out / 'error_vs_time.csv'} and {args.out / 'error_vs_time.png'}")
 
 
-def _series(rows, case, method, metric):
+def series(rows, case, method, metric):
     sel = sorted((r for r in rows if r["case"] == case and r["method"] == method),
                  key=lambda r: r["level"])
     return np.array([r["time_s"] for r in sel]), np.array([r[metric] for r in sel])
@@ -141,20 +141,30 @@ def _series(rows, case, method, metric):
 def _report(rows) -> None:
     for case in ("frictionless", "frictional"):
         for method in sorted({r["method"] for r in rows}):
-            t, e = _series(rows, case, method, "pressure_error")
+            t, e = series(rows, case, method, "pressure_error")
             if len(e) >= 2 and (e > 0).all():
                 rate = np.log2(e[:-1] / e[1:])
                 print(f"{case:12s} {method:10s} pressure error "
                       f"{' '.join(f'{v:.2e}' for v in e)}; observed rate per halving "
                       f"{' '.join(f'{v:.2f}' for v in rate)}")
-        t_h, e_h = _series(rows, case, "hybrid-ps4", "pressure_error")
-        t_f, e_f = _series(rows, case, "fenics-p1", "pressure_error")
-        if len(e_f) >= 2:
-            target = max(e_f.min(), e_h.min())
-            th = np.exp(np.interp(np.log(target), np.log(e_h[::-1]), np.log(t_h[::-1])))
-            tf = np.exp(np.interp(np.log(target), np.log(e_f[::-1]), np.log(t_f[::-1])))
+        at = time_at_error(rows, case, "pressure_error")
+        if at:
+            target, th, tf = at
             print(f"{case}: at pressure error {target:.3g}: hybrid {th:.3g} s, FEniCSx P1 "
                   f"{tf:.3g} s, ratio {tf / th:.3g}")
+
+
+def time_at_error(rows, case, metric, fast="hybrid-ps4", slow="fenics-p1"):
+    """(error, time of ``fast``, time of ``slow``) at the smallest error both reach (log-log
+    interpolation of each method's error against time), or None with < 2 ``slow`` points."""
+    t_h, e_h = series(rows, case, fast, metric)
+    t_f, e_f = series(rows, case, slow, metric)
+    if len(e_f) < 2:
+        return None
+    target = max(e_f.min(), e_h.min())
+    th = np.exp(np.interp(np.log(target), np.log(e_h[::-1]), np.log(t_h[::-1])))
+    tf = np.exp(np.interp(np.log(target), np.log(e_f[::-1]), np.log(t_f[::-1])))
+    return target, th, tf
 
 
 def _plot(rows, path: Path) -> None:
@@ -170,7 +180,7 @@ def _plot(rows, path: Path) -> None:
     fig, axes = plt.subplots(1, 4, figsize=(16, 4), constrained_layout=True)
     for ax, (case, metric, title) in zip(axes, panels):
         for method, style in styles.items():
-            t, e = _series(rows, case, method, metric)
+            t, e = series(rows, case, method, metric)
             keep = e > 0
             if keep.any():
                 ax.loglog(t[keep], e[keep], style, label=method)

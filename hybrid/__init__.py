@@ -24,7 +24,7 @@ from .materials import STEEL, Material, MaterialReading, Plane, paper_material
 from .mesh import Mesh, rectangle_mesh
 from .paper_cases import PAPER_ROWS, paper_case, paper_case_ids
 from .results import Result, StepState
-from .scenes.pin import PinCase, PinMeshSpec, PinResult, PinStep, ReactedEdge, solve_pin
+from .scenes.pin import HoleDistribution, PinCase, PinMeshSpec, PinResult, PinStep, ReactedEdge, solve_pin
 from .scenes.punch import (BlockBottom, Boundary, FarSide, Geometry, MeshSpec, Profile, ProfileKind,
                            PunchCase, PunchResult, PunchStep, PunchTop, SurfaceDistribution, solve_punch)
 
@@ -41,5 +41,5 @@ __all__ = [
     "Load", "LoadStep", "Control", "SolverOptions", "ContactAlgorithm", "Backend",
     "PAPER_ROWS", "paper_case", "paper_case_ids",
     "solve_punch", "PunchResult", "PunchStep", "SurfaceDistribution", "PairState", "ConvergenceError",
-    "PinCase", "PinMeshSpec", "ReactedEdge", "solve_pin", "PinResult", "PinStep",
+    "PinCase", "PinMeshSpec", "ReactedEdge", "solve_pin", "PinResult", "PinStep", "HoleDistribution",
 ]

@@ -1,9 +1,10 @@
-"""Independent displacement-based FEniCSx (dolfinx) solution of the punch problem.
+"""Independent displacement-based FEniCSx (dolfinx) solution of hybrid's scenes.
 
 A cross-check of :mod:`hybrid`: the same :class:`hybrid.PunchCase` (geometry, supports,
 materials with fiber angle on the half or full model, flat / rounded / cylinder profiles,
-friction, displacement or force control) solved with Lagrange displacement elements of
-degree 1 or 2 on a graded two-body mesh, contact by Nitsche's method (frictionless, Coulomb,
+friction, displacement or force control) and :class:`hybrid.PinCase` (the pin-loaded hole
+on the half model, with clearance and friction) solved with Lagrange displacement elements
+of degree 1 or 2 on a two-body mesh, contact by Nitsche's method (frictionless, Coulomb,
 full stick, tied), PETSc + MUMPS, serial or MPI parallel.
 
 Importing this package does not import dolfinx; :func:`solve_punch` does (dolfinx 0.5 or
@@ -13,14 +14,18 @@ Importing this package does not import dolfinx; :func:`solve_punch` does (dolfin
     check_supported(case)                        # UnsupportedCase at once, or None
     res = solve_punch(case, degree=2, level=2)   # -> VerificationResult
     res.surface.sigma_y, res.sigma_av, res.stress_at(points), res.stats
+    pin = solve_pin(pin_case, degree=2, level=1)   # -> PinVerificationResult
+    pin.contact_half_angle, pin.hole.sigma_tt, pin.stick_angle
 
     python -m verification solve --case T2-09 --degree 2 --level 2 --out DIR
     mpirun -n 2 python -m verification solve --case T2-09 --out DIR      # same answer
+    python -m verification pin --file pin.toml --degree 2 --level 1 --out DIR
     python -m verification.catalogue --out DIR   # hybrid.stability.scenarios() in both methods
 
 Layers: :mod:`~verification.support` (what is solvable), :mod:`~verification.options`,
 :mod:`~verification.meshing` (numpy), :mod:`~verification.model`, :mod:`~verification.forms`,
-:mod:`~verification.nonlinear`, :mod:`~verification.solver`. All dolfinx 0.5 / 0.9 API
+:mod:`~verification.nonlinear`, :mod:`~verification.solver`; the pin scene in
+:mod:`~verification.pin_meshing` (numpy) and :mod:`~verification.pin`. All dolfinx 0.5 / 0.9 API
 differences live in :mod:`verification._compat`.
 """
 from __future__ import annotations
@@ -31,7 +36,8 @@ from .options import DEFAULT_GAMMA0, FrictionStrategy, NitscheOptions
 from .support import check_supported
 from .theory import rigid_flat_punch_pressure
 
-__all__ = ["solve_punch", "check_supported", "VerificationResult", "NitscheOptions",
+__all__ = ["solve_punch", "solve_pin", "check_supported", "VerificationResult",
+           "PinVerificationResult", "NitscheOptions",
            "FrictionStrategy", "MeshParams", "UnsupportedCase", "NitscheConvergenceError",
            "rigid_flat_punch_pressure", "DEFAULT_GAMMA0", "write_xdmf", "nitsche_modulus"]
 
@@ -42,11 +48,20 @@ def solve_punch(case, options=None, mesh=None, **kwargs):
     return _solve(case, options, mesh, **kwargs)
 
 
+def solve_pin(case, options=None, **kwargs):
+    """Solve a :class:`hybrid.PinCase` with dolfinx; see :func:`verification.pin.solve_pin`."""
+    from .pin import solve_pin as _solve
+    return _solve(case, options, **kwargs)
+
+
 def __getattr__(name):
     # lazy: VerificationResult needs only numpy; the others import dolfinx
     if name == "VerificationResult":
         from .result import VerificationResult
         return VerificationResult
+    if name == "PinVerificationResult":
+        from .pin_result import PinVerificationResult
+        return PinVerificationResult
     if name == "write_xdmf":
         from .solver import write_xdmf
         return write_xdmf

@@ -1,7 +1,9 @@
-"""Command line: ``python -m verification {solve,catalogue} ...``.
+"""Command line: ``python -m verification {solve,pin,catalogue} ...``.
 
 ``solve`` works under ``mpirun -n N``; rank 0 writes ``DIR/<case>.json`` (the surface arrays,
 scalars, options and stats of :class:`verification.VerificationResult`) and prints a summary.
+``pin`` does the same for a pin case read from hybrid's TOML form (``python -m hybrid example
+--scene pin``; :class:`verification.PinVerificationResult`).
 ``catalogue`` runs :mod:`verification.catalogue`.
 
 Errors are one line on stderr (``error: ...``), no traceback unless ``--debug``: exit code 2
@@ -67,6 +69,16 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--name", default=None, help="output file stem (default: the case name)")
     s.add_argument("--xdmf", action="store_true", help="also write the fields as XDMF")
     add_common_arguments(s)
+    q = sub.add_parser("pin", help="solve one pin-loaded hole and write its hole-edge stresses as JSON")
+    q.add_argument("--file", required=True,
+                   help="TOML pin case, as for `python -m hybrid pin --file` (its mesh is ignored)")
+    q.add_argument("--mu", type=float, default=None, help="override the friction coefficient")
+    q.add_argument("--clearance", type=float, default=None, help="override the radial clearance")
+    q.add_argument("--degree", type=int, default=1, choices=(1, 2))
+    q.add_argument("--level", type=int, default=1, help="mesh level (hybrid's pin mesh nodes)")
+    q.add_argument("--out", required=True, help="output directory")
+    q.add_argument("--name", default=None, help="output file stem (default: the case name)")
+    add_common_arguments(q)
     c = sub.add_parser("catalogue", help="hybrid.stability.scenarios() through both methods")
     from .catalogue import add_arguments
     add_arguments(c)
@@ -144,8 +156,37 @@ def _solve(args) -> int:
     return 0
 
 
+def _pin(args) -> int:
+    from mpi4py import MPI
+
+    from hybrid.cli import load_pin_file
+
+    from . import check_supported, solve_pin
+    comm = MPI.COMM_WORLD
+    if not os.path.isfile(args.file):
+        raise UsageError(f"--file {args.file}: no such file")
+    case = load_pin_file(args.file)
+    changes = {k: getattr(args, k) for k in ("mu", "clearance") if getattr(args, k) is not None}
+    case = case.with_(**changes) if changes else case
+    check_supported(case)
+    out = output_dir(args.out) if comm.rank == 0 else Path(args.out)
+    res = solve_pin(case, {"degree": args.degree}, level=args.level, comm=comm)
+    stem = args.name or case.name or case.key()
+    if comm.rank == 0:
+        path = out / f"{stem}.json"
+        res.to_json(path)
+        st = res.stats
+        print(f"{stem}: degree={args.degree} level={args.level} ranks={comm.size} "
+              f"dofs={st['dofs']} newton={st['newton_iterations']} "
+              f"bearing={res.bearing_stress:.6e} half-angle={res.contact_half_angle:.2f} deg "
+              f"sigma_tt(90)={res.sigma_tt_at(90.0):.4f} time={st['time_total']:.1f}s -> {path}")
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    if args.command == "pin":
+        return _pin(args)
     if args.command == "catalogue":
         from .catalogue import run_catalogue
         return run_catalogue(args)

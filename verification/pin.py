@@ -26,9 +26,6 @@ The full model (off-axis plates, transverse loads) and load histories are not mo
 from __future__ import annotations
 
 import time
-from contextlib import contextmanager
-from dataclasses import replace
-from unittest import mock
 
 import numpy as np
 import ufl
@@ -37,11 +34,9 @@ from petsc4py import PETSc
 from dolfinx import fem
 from dolfinx import mesh as dmesh
 
-import hybrid
-from hybrid import Control, PinCase
+from hybrid import Control, HoleDistribution, PinCase, ReactedEdge
 from hybrid._validate import integer
-from hybrid.scenes import pin as hybrid_pin
-from hybrid.scenes.pin import HoleDistribution, ReactedEdge, _polar
+from hybrid.scenes.pin import polar_stress
 
 from . import _compat as C
 from ._logging import quiet_jit
@@ -55,7 +50,7 @@ from .pin_result import PinVerificationResult
 from .solver import _allreduce, _evaluate
 from .support import check_supported
 
-__all__ = ["PinModel", "solve_pin", "hybrid_on_shared_interface"]
+__all__ = ["PinModel", "solve_pin"]
 
 #: facet tag of the reacted edge x = -length
 REACTED = 8
@@ -248,13 +243,10 @@ def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: Nitsch
     def stress_at(points: np.ndarray) -> np.ndarray:
         return _evaluate(model, sigma, points)
 
-    th = model.grid.theta
-    if opts.degree == 2:
-        th = np.sort(np.concatenate([th, 0.5 * (th[1:] + th[:-1])]))
-    # points on the hole polygon (the facet midpoints lie on its chords)
     nodes = model.grid.nodes[model.grid.hole]
-    pts = np.array([np.interp(th, model.grid.theta, nodes[:, k]) for k in (0, 1)]).T
-    polar = _polar(stress_at(pts), np.arctan2(pts[:, 1], pts[:, 0])) / bearing
+    pts = 0.5 * (nodes[1:] + nodes[:-1])           # the hole facets' midpoints
+    th = np.arctan2(pts[:, 1], pts[:, 0])
+    polar = polar_stress(stress_at(pts), th) / bearing
     hole = HoleDistribution(np.degrees(th), polar[:, 0], polar[:, 2], polar[:, 1])
     t_post = time.perf_counter() - t_post0
 
@@ -284,30 +276,3 @@ def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: Nitsch
         options=options, _stress_at=stress_at)
     res._fields = {"model": model, "forms": forms, "sigma": sigma}
     return res
-
-
-@contextmanager
-def _shared_interface_meshes():
-    """While active, hybrid's pin scene meshes every case at neat fit (the pin of radius R
-    centred in the hole) with the case's clearance only in the pairs' initial gaps."""
-    build = hybrid_pin.build_pin_mesh
-
-    def shared(radius, clearance, *args, **kwargs):
-        neat = build(radius, 0.0, *args, **kwargs)
-        if clearance == 0.0:
-            return neat
-        gap = build(radius, clearance, *args, **kwargs).gap
-        return replace(neat, gap=gap)
-
-    with mock.patch.object(hybrid_pin, "build_pin_mesh", shared):
-        yield
-
-
-def hybrid_on_shared_interface(case: PinCase) -> hybrid.PinResult:
-    """:func:`hybrid.solve_pin` on the geometry of :func:`solve_pin`: the pin of radius R
-    (not ``R - clearance``) sharing the hole circle, the clearance only in the initial gap.
-    Against :func:`hybrid.solve_pin` of the same case it measures the O(clearance / R)
-    geometric difference of the two models. (hybrid has no option for this: its mesh
-    builder is swapped for the duration of the solve, in this process only.)"""
-    with _shared_interface_meshes():
-        return hybrid.solve_pin(case)

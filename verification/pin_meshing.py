@@ -15,8 +15,7 @@ The clearance enters only as the initial normal gap g0: hybrid's pair gaps of th
 the hole's normal), linear in theta between the pairs. The pin of the model therefore has
 radius R instead of ``R - clearance``, an O(clearance / R) geometric difference (the
 small-clearance linearisation of :mod:`hybrid.theory.pin`, whose closed forms take the gap on
-the circle R, is the same); :func:`verification.pin.hybrid_on_shared_interface` measures it
-with hybrid.
+the circle R, is the same): the cross-method tests take clearances of 1e-3 R.
 """
 from __future__ import annotations
 

@@ -30,10 +30,12 @@ class PinVerificationResult:
         Nitsche traction ``lam_n n + lam_t t`` over the hole (equals ``reaction`` at
         convergence).
     ``hole``: :class:`hybrid.HoleDistribution` of the plate on the hole edge, divided by the
-        bearing stress: the plate's own (exactly interpolated) stress at the hole nodes (plus
-        the facet midpoints for degree 2), averaged over the plate cells touching each point,
-        in polar components (``sigma_rr``, ``tau_rt`` from the stress field, not from the
-        multipliers).
+        bearing stress, at the midpoints of the hole facets (``theta``: their polar angles):
+        the stress of the facet's plate cell there, in polar components (``sigma_rr``,
+        ``tau_rt`` from the stress field, not from the multipliers). The edge midpoints are
+        where the linear stress of a quadratic triangle is most accurate (at the vertices it
+        oscillates from node to node by up to ~10 % at a stress concentration); a linear
+        triangle's stress is constant.
     ``contact_half_angle``, ``stick_angle``, ``slip_angle``: the angular measure of the
         contact, stick and slip sets of the interface quadrature points (``stick_angle`` and
         ``slip_angle`` NaN when frictionless); with a contact arc ``[0, a]`` and a stick zone

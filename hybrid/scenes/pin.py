@@ -44,7 +44,7 @@ from ..results import Result, StepState
 from .pin_mesh import PinMesh, build_pin_mesh
 
 __all__ = ["PinMeshSpec", "ReactedEdge", "PinCase", "HoleDistribution", "PinStep", "PinResult",
-           "solve_pin", "pin_problem", "steel"]
+           "solve_pin", "pin_problem", "steel", "polar_stress"]
 
 
 def steel(plane: Plane | str = Plane.STRESS) -> Material:
@@ -247,8 +247,9 @@ class PinStep(StepState):
     pin_force: tuple
 
 
-def _polar(sig: np.ndarray, th: np.ndarray) -> np.ndarray:
-    """Cartesian [s_x, s_y, t_xy] (k, 3) -> polar [s_rr, s_tt, t_rt] at angles th (k,)."""
+def polar_stress(sig: np.ndarray, th: np.ndarray) -> np.ndarray:
+    """Cartesian ``[s_x, s_y, t_xy]`` (k, 3) -> polar ``[s_rr, s_tt, t_rt]`` (k, 3) at angles
+    ``th`` (k,) (radians, counter-clockwise from +x; any stress unit)."""
     c, s = np.cos(th), np.sin(th)
     sx, sy, txy = sig.T
     srr = sx * c * c + sy * s * s + 2 * txy * s * c
@@ -364,7 +365,7 @@ def solve_pin(case: PinCase) -> PinResult:
     # sigma_rr and tau_rt on the hole edge are the contact tractions themselves (the
     # multipliers: n = -e_r, tangent e_theta, so sigma_rr = t_n, tau_rt = -t_t), exact where
     # the recovered stresses are not; sigma_tt is recovered
-    sigma_tt = _polar(sig, pm.theta)[:, 1] / ref
+    sigma_tt = polar_stress(sig, pm.theta)[:, 1] / ref
     hole = HoleDistribution(theta, sol.t[:m] / ref, -sol.t[m:] / ref, sigma_tt)
     tractions = {"theta": theta, "p": -sol.t[:m] / ref, "q": sol.t[m:] / ref}
     steps = []

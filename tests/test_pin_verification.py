@@ -1,0 +1,221 @@
+"""The pin-loaded hole in verification (dolfinx, displacement P1/P2, Nitsche contact with
+friction on the hole): its shared-interface mesh, what it refuses, its consistency, the
+command line, and cross-method checks against hybrid.solve_pin."""
+from __future__ import annotations
+
+import json
+from functools import lru_cache
+
+import numpy as np
+import pytest
+
+import hybrid
+from hybrid import Load, LoadStep, Material, PinCase
+from hybrid.theory import contact_modulus
+from verification import UnsupportedCase, check_supported
+from verification.meshing import BLOCK, PUNCH
+from verification.pin_meshing import build_pin_grid, triangulate
+
+EPS = np.finfo(float).eps
+ISO = Material.isotropic(10.0, 0.3, "stress")
+#: the shear-soft ply of tests/test_pin.py (fibers along the load): a steep hoop concentration
+ORTHO = Material.orthotropic(30.0, 18.0, 18.0, 0.2, 0.2, 0.2, 0.7, plane="stress")
+#: clearance 2e-3 R: verification's pin has radius R, hybrid's R - clearance; the O(clearance/R)
+#: geometric difference stays far below the tolerances below
+CLEARANCE = 2e-3
+
+
+def pin_case(plate=ISO, **kw) -> PinCase:
+    """mu = 0.2, clearance 2e-3 R, the bearing stress E* clearance / R (P / (E* clearance) = 2
+    for the isotropic plate and the steel pin: a contact half-angle of ~66 deg)."""
+    kw.setdefault("mu", 0.2)
+    kw.setdefault("clearance", CLEARANCE)
+    sigma_b = contact_modulus(ISO, hybrid.scenes.pin.steel()) * CLEARANCE
+    kw.setdefault("load", Load(control="force", value=sigma_b))
+    return PinCase(plate=plate, **kw)
+
+
+# --- the mesh (numpy only) --------------------------------------------------------------------
+
+@pytest.mark.parametrize("clearance", [0.0, 0.01], ids=["neat", "clearance"])
+@pytest.mark.parametrize("level", [0, 1])
+def test_grid_is_a_conforming_triangulation_sharing_the_hole(level, clearance):
+    case = pin_case(clearance=clearance)
+    g = build_pin_grid(case, level)
+    R = case.radius
+    xy = g.nodes[g.cells]
+    d1, d2 = xy[:, 1] - xy[:, 0], xy[:, 2] - xy[:, 0]
+    area = 0.5 * (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+    # every triangle counter-clockwise and not degenerate (hybrid's smallest cell is ~1e-3 R^2)
+    assert area.min() > 1e-6 * R * R
+    # conforming: an edge is shared by two triangles, or lies on the outer boundary
+    e = np.sort(np.vstack([g.cells[:, [0, 1]], g.cells[:, [1, 2]], g.cells[:, [2, 0]]]), axis=1)
+    edges, count = np.unique(e, axis=0, return_counts=True)
+    assert count.max() == 2
+    x, y = g.nodes[edges[count == 1]].transpose(2, 0, 1)
+    tol = 1e-12 * case.length
+    outer = (np.all(np.abs(y) <= tol, axis=1) | np.all(np.abs(y - case.width / 2) <= tol, axis=1)
+             | np.all(np.abs(x + case.length) <= tol, axis=1)
+             | np.all(np.abs(x - case.edge_distance) <= tol, axis=1))
+    assert outer.all()
+    # the hole: shared nodes on the circle by increasing angle; pin inside, plate outside;
+    # the total area is the plate's plus the pin's (the hole polygon cancels)
+    hole = g.nodes[g.hole]
+    assert np.abs(np.hypot(*hole.T) - R).max() <= 8 * EPS * R
+    assert np.all(np.diff(g.theta) > 0) and g.theta[0] == 0.0 and abs(g.theta[-1] - np.pi) < 1e-15
+    centroid_r = np.hypot(*xy.mean(axis=1).T)
+    assert np.all(centroid_r[g.body == PUNCH] < R) and np.all(centroid_r[g.body == BLOCK] > R)
+    plate_box = case.width / 2 * (case.length + case.edge_distance)
+    np.testing.assert_allclose(area.sum(), plate_box, rtol=1e-12)  # area sums: round-off
+    # the initial gap: zero at theta = 0, the clearance's c (1 - cos theta) to O(c^2 / R)
+    np.testing.assert_allclose(g.gap, clearance * (1 - np.cos(g.theta)),
+                               atol=clearance ** 2 / R + 1e-15)
+
+
+def test_triangulate_splits_a_transition_cell_at_its_mid_node():
+    cells = np.array([[0, 1, 2, 3, -1], [4, 5, 6, 7, 8]])
+    tris, parent = triangulate(cells)
+    assert parent.tolist() == [0, 0, 1, 1, 1]
+    assert {tuple(t) for t in tris[2:]} == {(4, 8, 7), (8, 5, 6), (8, 6, 7)}
+
+
+# --- what verification refuses ------------------------------------------------------------------
+
+def test_half_model_pin_cases_are_supported():
+    for case in (pin_case(), pin_case(ORTHO, mu=0.0, clearance=0.0),
+                 pin_case(reacted_edge="clamped", load=Load(control="displacement", value=1e-3))):
+        assert check_supported(case) is None
+
+
+@pytest.mark.parametrize("case, missing", [
+    (pin_case(Material.orthotropic(30.0, 18.0, 18.0, 0.2, 0.2, 0.2, 0.7, angle=45.0,
+                                   plane="stress")), "the full pin model"),
+    (pin_case(model="full"), "the full pin model"),
+    (pin_case(mu=float("inf")), "a bonded pin"),
+    (pin_case(load=[LoadStep(0.01), LoadStep(0.02)]), "load histories"),
+], ids=["off-axis-plate", "model-full", "bonded", "history"])
+def test_unsupported_pin_cases_are_refused_by_name(case, missing):
+    with pytest.raises(UnsupportedCase) as info:
+        check_supported(case)
+    assert any(missing in m for m in info.value.missing), info.value.missing
+
+
+# --- dolfinx --------------------------------------------------------------------------------------
+
+@lru_cache(maxsize=None)
+def fem(case: PinCase, degree: int, level: int):
+    import verification
+    return verification.solve_pin(case, degree=degree, level=level)
+
+
+@lru_cache(maxsize=None)
+def hyb(case: PinCase, level: int = 3):
+    return hybrid.solve_pin(case.with_(mesh={"level": level}))
+
+
+@pytest.mark.dolfinx
+@pytest.mark.parametrize("mu, clearance", [(0.0, 0.0), (0.2, CLEARANCE)],
+                         ids=["neat-frictionless", "clearance-mu0.2"])
+def test_equilibrium_and_the_prescribed_bearing_stress(mu, clearance):
+    pytest.importorskip("dolfinx")
+    case = pin_case(mu=mu, clearance=clearance)
+    res = fem(case, 1, 0)
+    # the hole's Nitsche traction carries the core's reaction: both are assembled from the
+    # converged solution, which satisfies the residual to the Newton tolerance (~1e-10 relative)
+    assert res.contact_force == pytest.approx(res.reaction, rel=1e-8)
+    # force control: the bordered unknown meets the load to the same tolerance
+    assert res.bearing_stress == pytest.approx(case.load.value, rel=1e-8)
+    assert 0.0 < res.contact_half_angle < 90.0
+    if mu == 0.0:
+        assert np.isnan(res.stick_angle) and np.isnan(res.slip_angle)
+    else:   # the contact arc is the union of the stick and slip arcs
+        assert res.stick_angle + res.slip_angle == pytest.approx(res.contact_half_angle, rel=1e-12)
+    # facets: zone fractions in [0, 1], the arcs contiguous (contact from theta = 0 on)
+    f = res.facets
+    assert np.all((f["contact"] >= 0) & (f["contact"] <= 1))
+    closed = f["contact"] > 0.5
+    assert closed[0] and not np.any(np.diff(closed.astype(int)) > 0)
+
+
+@pytest.mark.dolfinx
+def test_command_line_solves_a_toml_pin_case(tmp_path, capsys):
+    pytest.importorskip("dolfinx")
+    from verification.cli import main, run
+    src = tmp_path / "pin.toml"
+    src.write_text('name = "iso"\nclearance = 0.002\nmu = 0.2\n[plate]\nkind = "isotropic"\n'
+                   'E = 10.0\nnu = 0.3\nplane = "stress"\n[load]\ncontrol = "force"\n'
+                   'value = 0.04\n')
+    assert main(["pin", "--file", str(src), "--level", "0", "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "iso.json").read_text())
+    assert 0.0 < data["contact_half_angle"] < 90.0
+    assert data["bearing_stress"] == pytest.approx(0.04, rel=1e-8)
+    assert "half-angle=" in capsys.readouterr().out
+    assert run(main, ["pin", "--file", str(tmp_path / "nope.toml"), "--out", str(tmp_path)]) == 2
+    bonded = tmp_path / "bonded.toml"
+    bonded.write_text(src.read_text().replace("mu = 0.2", "mu = inf"))
+    assert run(main, ["pin", "--file", str(bonded), "--out", str(tmp_path)]) == 2
+    assert "a bonded pin" in capsys.readouterr().err
+
+
+# --- cross-method: hybrid (level 3, 0.47 deg pairs) against FEniCSx --------------------------------
+#
+# Measured (c = 2e-3 R, mu = 0.2, P / (E* c) = 2; FEniCSx's hole facets span 3.75 deg at level 0
+# and 1.875 deg at level 1; hybrid's level 4 changes none of the numbers below by more than 0.5 %):
+#
+#                          half-angle   stick arc   peak sigma_rr   sigma_tt at ~90 deg
+#   isotropic   hybrid L3   66.56        14.06       -1.0808         1.3291 (89.06 deg)
+#               P2 L1       66.56        14.06       -1.0768         1.3276
+#               P1 L1       65.63        13.13       -1.0769         1.3326
+#   orthotropic hybrid L3   64.69         3.75       -1.1198         4.7302 (89.06 deg)
+#               P2 L1       64.69         3.75       -1.1263         4.7085
+#               P1 L1       63.23         1.88       -1.1355         4.4400
+#
+# FEniCSx's own error (against hybrid level 4) falls from level 0 to 1: P2 sigma_tt 2.7 -> 1.0 %,
+# peak sigma_rr 1.4 -> 0.6 % (orthotropic); P1 sigma_tt 14.8 -> 6.6 % (orthotropic, first order).
+PLATES = {"isotropic": ISO, "orthotropic": ORTHO}
+#: (degree, plate): (angle tolerance in facets, peak sigma_rr rtol, sigma_tt at 90 deg rtol)
+TOLERANCES = {
+    (2, "isotropic"): (1.0, 0.015, 0.02), (2, "orthotropic"): (1.0, 0.015, 0.02),
+    (1, "isotropic"): (1.0, 0.015, 0.02), (1, "orthotropic"): (1.0, 0.03, 0.10),
+}
+FACET = 1.875   # degrees: a hole facet of the FEniCSx level-1 mesh
+
+
+def _tt_near_90(res, ref) -> tuple[float, float]:
+    """FEniCSx's sigma_tt / sigma_b at its facet midpoint nearest 90 deg, and hybrid's there."""
+    i = int(np.argmin(np.abs(res.hole.theta - 90.0)))
+    return res.hole.sigma_tt[i], float(np.interp(res.hole.theta[i], ref.hole.theta, ref.hole.sigma_tt))
+
+
+@pytest.mark.dolfinx
+@pytest.mark.slow
+@pytest.mark.parametrize("degree", [2, 1], ids=["P2", "P1"])
+@pytest.mark.parametrize("plate", list(PLATES), ids=list(PLATES))
+def test_hole_stresses_and_contact_arc_agree_with_hybrid(plate, degree):
+    pytest.importorskip("dolfinx")
+    case = pin_case(PLATES[plate])
+    res, ref = fem(case, degree, 1), hyb(case)
+    angle, rr, tt = TOLERANCES[degree, plate]
+    assert abs(res.contact_half_angle - ref.contact_half_angle) <= angle * FACET
+    assert res.hole.peaks()["sigma_rr"]["value"] == pytest.approx(
+        ref.hole.peaks()["sigma_rr"]["value"], rel=rr)
+    fe_tt, ref_tt = _tt_near_90(res, ref)
+    assert fe_tt == pytest.approx(ref_tt, rel=tt)
+
+
+@pytest.mark.dolfinx
+@pytest.mark.slow
+@pytest.mark.parametrize("plate", list(PLATES), ids=list(PLATES))
+def test_stick_and_slip_arcs_agree_with_hybrid(plate):
+    pytest.importorskip("dolfinx")
+    case = pin_case(PLATES[plate])
+    res, ref = fem(case, 2, 1), hyb(case)
+    (stick,) = ref.arcs["STICK"]            # one stick arc round theta = 0 in hybrid
+    (slip,) = ref.arcs["SLIP"]              # and one slip arc out to the contact edge
+    assert stick[0] == 0.0 and slip[1] == pytest.approx(ref.contact_half_angle, rel=1e-12)
+    # hybrid's arc ends lie half-way between its pairs (0.47 deg): within one FEniCSx facet
+    assert abs(res.stick_angle - 0.5 * (stick[1] + slip[0])) <= FACET
+    assert abs(res.slip_angle - (ref.contact_half_angle - 0.5 * (stick[1] + slip[0]))) <= FACET
+    # FEniCSx's zones are contiguous too: stick, then slip, then open
+    f = res.facets
+    assert not np.any(np.diff((f["stick"] > 0.5).astype(int)) > 0)
