@@ -154,11 +154,16 @@ def _report(rows) -> None:
                   f"{tf:.3g} s, ratio {tf / th:.3g}")
 
 
+def _nonzero(t, e):
+    keep = e > 0
+    return t[keep], e[keep]
+
+
 def time_at_error(rows, case, metric, fast="hybrid-ps4", slow="fenics-p1"):
     """(error, time of ``fast``, time of ``slow``) at the smallest error both reach (log-log
-    interpolation of each method's error against time), or None with < 2 ``slow`` points."""
-    t_h, e_h = series(rows, case, fast, metric)
-    t_f, e_f = series(rows, case, slow, metric)
+    interpolation of each method's error against time; a zero error, the reference itself,
+    left out), or None with < 2 ``slow`` points."""
+    (t_h, e_h), (t_f, e_f) = (_nonzero(*series(rows, case, m, metric)) for m in (fast, slow))
     if len(e_f) < 2:
         return None
     target = max(e_f.min(), e_h.min())

@@ -19,7 +19,8 @@ its bracket (last closed pair, first open pair), FEniCSx's the angular measure o
 quadrature points in contact; a bracket halves with each level but does not converge
 monotonically, so it is not extrapolated. Wall time of each solve, mesh to recovery, after a warm-up solve of each
 method (imports, FEniCSx's JIT). Writes ``pin_error_vs_time.csv`` and ``.png`` and prints,
-at equal error, the time ratio of FEniCSx P1 and P2 to hybrid.
+at equal stress error, the time ratio of FEniCSx P1 and P2 to hybrid. The default ladder
+takes ~13 min and 7 GB (FEniCSx P1 level 3 and P2 level 2: ~300 s each).
 """
 from __future__ import annotations
 
@@ -100,7 +101,7 @@ def main(argv=None) -> None:
         wr = csv.DictWriter(fh, keys)
         wr.writeheader()
         wr.writerows(rows)
-    for m in METRICS:
+    for m in ("stt_max", "srr_min"):   # hybrid's half-angle error is not monotone: no ratio
         for slow in ("fenics-p1", "fenics-p2"):
             at = time_at_error(rows, SCENE, f"{m}_error", slow=slow)
             if at:

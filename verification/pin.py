@@ -47,7 +47,7 @@ from .nonlinear import PathSolver
 from .options import NitscheOptions
 from .pin_meshing import build_pin_grid
 from .pin_result import PinVerificationResult
-from .solver import _allreduce, _evaluate
+from .solver import _evaluate
 from .support import check_supported
 
 __all__ = ["PinModel", "solve_pin"]
