@@ -173,22 +173,30 @@ def time_at_error(rows, case, metric, fast="hybrid-ps4", slow="fenics-p1"):
 
 
 def _plot(rows, path: Path) -> None:
+    plot_panels(rows, [
+        ("frictionless", "pressure_error", "frictionless: $\\sigma_y/\\sigma_{AV}$ vs analytic"),
+        ("frictional", "pressure_error", "T2-09: $\\sigma_y/\\sigma_{AV}$ vs Richardson"),
+        ("frictional", "tau_error", "T2-09: $\\tau_{xy}$ at (1, -0.047) w"),
+        ("frictional", "load_error", "T2-09: load for the given indentation")], path)
+
+
+STYLES = {"hybrid-ps4": "o-", "hybrid-q4": "s--", "fenics-p1": "^-", "fenics-p2": "v-"}
+
+
+def plot_panels(rows, panels, path: Path) -> None:
+    """One log-log panel of relative error against wall time per ``(case, metric, title)``,
+    a line per method of :data:`STYLES` (zero errors left out)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    panels = [("frictionless", "pressure_error", "frictionless: $\\sigma_y/\\sigma_{AV}$ vs analytic"),
-              ("frictional", "pressure_error", "T2-09: $\\sigma_y/\\sigma_{AV}$ vs Richardson"),
-              ("frictional", "tau_error", "T2-09: $\\tau_{xy}$ at (1, -0.047) w"),
-              ("frictional", "load_error", "T2-09: load for the given indentation")]
-    styles = {"hybrid-ps4": "o-", "hybrid-q4": "s--", "fenics-p1": "^-", "fenics-p2": "v-"}
-    fig, axes = plt.subplots(1, 4, figsize=(16, 4), constrained_layout=True)
+    fig, axes = plt.subplots(1, len(panels), figsize=(4 * len(panels), 4),
+                             constrained_layout=True)
     for ax, (case, metric, title) in zip(axes, panels):
-        for method, style in styles.items():
-            t, e = series(rows, case, method, metric)
-            keep = e > 0
-            if keep.any():
-                ax.loglog(t[keep], e[keep], style, label=method)
+        for method, style in STYLES.items():
+            t, e = _nonzero(*series(rows, case, method, metric))
+            if len(e):
+                ax.loglog(t, e, style, label=method)
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("wall time (s)")
         ax.set_ylabel("relative error")

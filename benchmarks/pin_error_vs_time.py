@@ -36,7 +36,7 @@ import hybrid
 from hybrid import Load, Material, PinCase
 from hybrid.theory import contact_modulus
 
-from error_vs_time import richardson, series, time_at_error
+from error_vs_time import plot_panels, richardson, time_at_error
 
 ORTHO = Material.orthotropic(30.0, 18.0, 18.0, 0.2, 0.2, 0.2, 0.7, plane="stress")
 CLEARANCE = 2e-3
@@ -113,24 +113,8 @@ def main(argv=None) -> None:
 
 
 def _plot(rows, path: Path) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    styles = {"hybrid-ps4": "o-", "fenics-p1": "^-", "fenics-p2": "v-"}
-    fig, axes = plt.subplots(1, len(METRICS), figsize=(13, 4), constrained_layout=True)
-    for ax, (metric, title) in zip(axes, METRICS.items()):
-        for method, style in styles.items():
-            t, e = series(rows, SCENE, method, f"{metric}_error")
-            keep = e > 0
-            if keep.any():
-                ax.loglog(t[keep], e[keep], style, label=method)
-        ax.set_title(f"pin, orthotropic plate: {title}", fontsize=10)
-        ax.set_xlabel("wall time (s)")
-        ax.set_ylabel("relative error")
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend()
-    fig.savefig(path, dpi=120)
+    plot_panels(rows, [(SCENE, f"{m}_error", f"pin, orthotropic plate: {title}")
+                       for m, title in METRICS.items()], path)
 
 
 if __name__ == "__main__":

@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 from dataclasses import dataclass, field
 from enum import Enum
 from itertools import count
@@ -476,6 +477,25 @@ class PathSolver:
         self.F_load /= lam0  # the out-of-balance force of the whole load, not of the trial's
         self.steps[0].load = lam0  # the trial step, as a fraction of the force
         self.march(lam0, (zero, 0.0), self.nominal)
+
+    def statistics(self) -> dict:
+        """Per converged step its Newton iterations, load factor, friction strategy and
+        fixed-point updates; the step cuts and linear solves of the whole path."""
+        steps = self.steps
+        return {"newton_iterations": [s.iterations for s in steps],
+                "load_factors": [s.load for s in steps],
+                "friction_strategy": [s.strategy for s in steps],
+                "fixed_point_updates": [s.fixed_point_updates for s in steps],
+                "step_cuts": self.cuts, "linear_solves": self.linear_solves}
+
+    def solve(self) -> float:
+        """:meth:`run`, then :meth:`destroy` (also on failure); the wall time of the run (s)."""
+        t0 = time.perf_counter()
+        try:
+            self.run()
+        finally:
+            self.destroy()
+        return time.perf_counter() - t0
 
     def destroy(self) -> None:
         for o in (self.x0, self.d, self.z2):

@@ -41,13 +41,13 @@ from hybrid.scenes.pin import polar_stress
 from . import _compat as C
 from ._logging import quiet_jit
 from .forms import Law, NitscheForms, contact_law
-from .meshing import BLOCK, INTERFACE, SYMMETRY
+from .meshing import INTERFACE, SYMMETRY
 from .model import Model
 from .nonlinear import PathSolver
 from .options import NitscheOptions
 from .pin_meshing import build_pin_grid
 from .pin_result import PinVerificationResult
-from .solver import _evaluate
+from .solver import stress_field
 from .support import check_supported
 
 __all__ = ["PinModel", "solve_pin"]
@@ -160,12 +160,7 @@ def _solve(case: PinCase, opts: NitscheOptions, level: int, comm) -> PinVerifica
     path = PathSolver(model, forms, opts, case.clearance > 0.0, -trial, target,
                       f"verification pin {case.name or case.key()}")
     t_setup = time.perf_counter() - t_setup0
-    t_solve0 = time.perf_counter()
-    try:
-        path.run()
-    finally:
-        path.destroy()
-    t_solve = time.perf_counter() - t_solve0
+    t_solve = path.solve()
     return _result(model, forms, path, opts, level, {
         "time_mesh": model.t_mesh, "time_setup": t_setup, "time_solve": t_solve}, t_start)
 
@@ -235,13 +230,7 @@ def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: Nitsch
         return float(np.sum(facets[name] * span))
 
     frictionless = law is Law.FRICTIONLESS
-    S = C.dg_vector_space(model.msh, opts.degree, 3)
-    sigma = fem.Function(S, name="stress")
-    sigma.interpolate(C.expression(forms.stress, S))
-    sigma.x.scatter_forward()
-
-    def stress_at(points: np.ndarray) -> np.ndarray:
-        return _evaluate(model, sigma, points)
+    sigma, stress_at = stress_field(model, forms, opts.degree)
 
     nodes = model.grid.nodes[model.grid.hole]
     pts = 0.5 * (nodes[1:] + nodes[:-1])           # the hole facets' midpoints
@@ -251,16 +240,11 @@ def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: Nitsch
     t_post = time.perf_counter() - t_post0
 
     ndofs, free = model.count_free_dofs()
-    steps = path.steps
     stats = {
         "dofs": ndofs, "free_dofs": free, "cells": int(model.num_cells_global),
         "h_min": model.grid.h_min, "hole_facets": int(len(model.grid.theta) - 1),
         "nitsche_modulus": {"plate": model.Eb, "pin": model.Ep},
-        "newton_iterations": [s.iterations for s in steps],
-        "load_factors": [s.load for s in steps],
-        "friction_strategy": [s.strategy for s in steps],
-        "fixed_point_updates": [s.fixed_point_updates for s in steps],
-        "step_cuts": path.cuts, "linear_solves": path.linear_solves, "mpi_size": comm.size,
+        **path.statistics(), "mpi_size": comm.size,
         **times, "time_post": t_post, "time_total": time.perf_counter() - t_start,
     }
     options = {**opts.to_dict(), "level": level, "law": law.value, "model": "half",

@@ -1,7 +1,6 @@
 """The result of :func:`verification.solve_pin` (plain numpy; no dolfinx import here)."""
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
@@ -11,11 +10,13 @@ from hybrid import PinCase
 from hybrid.results import jsonable
 from hybrid.scenes.pin import HoleDistribution
 
+from .result import FieldResult
+
 __all__ = ["PinVerificationResult"]
 
 
 @dataclass(eq=False)
-class PinVerificationResult:
+class PinVerificationResult(FieldResult):
     """A converged displacement-based (Nitsche contact) solution of a :class:`hybrid.PinCase`
     on the half model, in the terms of :class:`hybrid.PinResult` where they exist.
 
@@ -65,17 +66,6 @@ class PinVerificationResult:
         """The hole-edge hoop stress / bearing stress at the hole point nearest ``theta_deg``."""
         return float(self.hole.sigma_tt[np.argmin(np.abs(self.hole.theta - theta_deg))])
 
-    def stress_at(self, points: np.ndarray) -> np.ndarray:
-        """Plate stresses ``[sigma_x, sigma_y, tau_xy]`` (n, 3) (stress units) at points (n, 2)
-        of the half model (the pin's where no plate cell contains the point; NaN outside).
-        Collective in MPI."""
-        if self._stress_at is None:
-            raise RuntimeError("this result no longer holds its finite element fields")
-        pts = np.asarray(points, float)
-        if pts.ndim != 2 or pts.shape[1] != 2:
-            raise ValueError(f"points must have shape (n, 2), got {pts.shape}")
-        return self._stress_at(pts)
-
     def to_dict(self) -> dict:
         """Plain data (JSON-able)."""
         return jsonable({
@@ -87,7 +77,3 @@ class PinVerificationResult:
             "facets": {k: np.asarray(v).tolist() for k, v in self.facets.items()},
             "core_displacement": self.core_displacement, "stats": self.stats,
         })
-
-    def to_json(self, path) -> None:
-        with open(path, "w") as f:
-            json.dump(self.to_dict(), f, indent=1)

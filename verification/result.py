@@ -10,11 +10,36 @@ import numpy as np
 from hybrid import PunchCase, SurfaceDistribution
 from hybrid.results import jsonable
 
-__all__ = ["VerificationResult"]
+__all__ = ["VerificationResult", "FieldResult"]
+
+
+class FieldResult:
+    """What the verification results share: the stress at points through the solver's
+    evaluation (``_stress_at``, a field of each result) and their JSON file."""
+
+    _stress_at: Optional[Callable[[np.ndarray], np.ndarray]]
+
+    def stress_at(self, points: np.ndarray) -> np.ndarray:
+        """Raw stresses ``[sigma_x, sigma_y, tau_xy]`` (n, 3) (stress units) at points (n, 2).
+
+        The stress of the body containing the point (the block or plate wins on the contact
+        interface), averaged over that body's cells touching the point; NaN outside the
+        model. Collective in MPI: every rank must call it with the same points.
+        """
+        if self._stress_at is None:
+            raise RuntimeError("this result no longer holds its finite element fields")
+        pts = np.asarray(points, float)
+        if pts.ndim != 2 or pts.shape[1] != 2:
+            raise ValueError(f"points must have shape (n, 2), got {pts.shape}")
+        return self._stress_at(pts)
+
+    def to_json(self, path) -> None:
+        with open(path, "w") as f:
+            json.dump(self.to_dict(), f, indent=1)
 
 
 @dataclass(eq=False)
-class VerificationResult:
+class VerificationResult(FieldResult):
     """A converged displacement-based (Nitsche contact) solution of a :class:`hybrid.PunchCase`.
 
     Identical on every MPI rank (all arrays and numbers are gathered/reduced).
@@ -56,20 +81,6 @@ class VerificationResult:
     options: dict
     _stress_at: Optional[Callable[[np.ndarray], np.ndarray]] = field(default=None, repr=False)
 
-    def stress_at(self, points: np.ndarray) -> np.ndarray:
-        """Raw stresses ``[sigma_x, sigma_y, tau_xy]`` (n, 3) at points (n, 2).
-
-        The stress of the body containing the point (the block wins on ``y = 0``), averaged
-        over that body's cells touching the point; NaN outside the model. Collective in MPI:
-        every rank must call it with the same points.
-        """
-        if self._stress_at is None:
-            raise RuntimeError("this result no longer holds its finite element fields")
-        pts = np.asarray(points, float)
-        if pts.ndim != 2 or pts.shape[1] != 2:
-            raise ValueError(f"points must have shape (n, 2), got {pts.shape}")
-        return self._stress_at(pts)
-
     def to_dict(self) -> dict:
         """Plain data (JSON-able): case, options, scalars, surface arrays and stats."""
         return jsonable({
@@ -80,7 +91,3 @@ class VerificationResult:
             "stick_fraction": self.stick_fraction,
             "surface": self.surface.to_dict(), "stats": self.stats,
         })
-
-    def to_json(self, path) -> None:
-        with open(path, "w") as f:
-            json.dump(self.to_dict(), f, indent=1)

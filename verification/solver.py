@@ -98,12 +98,7 @@ def _solve(case: PunchCase, opts: NitscheOptions, params: MeshParams, delta, com
     path = PathSolver(model, forms, opts, case.profile.kind is not ProfileKind.FLAT, delta,
                       target, label)
     t_setup = time.perf_counter() - t_setup0
-    t_solve0 = time.perf_counter()
-    try:
-        path.run()
-    finally:
-        path.destroy()
-    t_solve = time.perf_counter() - t_solve0
+    t_solve = path.solve()
     return _result(model, forms, path, opts, params, {
         "time_mesh": model.t_mesh, "time_setup": t_setup, "time_solve": t_solve}, t_start)
 
@@ -128,14 +123,7 @@ def _result(model: Model, forms: NitscheForms, path: PathSolver, opts: NitscheOp
         stick_fraction = total(forms.stick_length) / width
         slip_fraction = total(forms.slip_length) / width if forms.slip_length is not None else 0.0
 
-    # stresses: each cell's own body field and material, interpolated exactly into DG
-    S = C.dg_vector_space(model.msh, opts.degree, 3)
-    sigma = fem.Function(S, name="stress")
-    sigma.interpolate(C.expression(forms.stress, S))
-    sigma.x.scatter_forward()
-
-    def stress_at(points: np.ndarray) -> np.ndarray:
-        return _evaluate(model, sigma, points)
+    sigma, stress_at = stress_field(model, forms, opts.degree)
 
     xs = model.grid.x_surface
     if opts.degree == 2:
@@ -151,7 +139,6 @@ def _result(model: Model, forms: NitscheForms, path: PathSolver, opts: NitscheOp
     t_post = time.perf_counter() - t_post0
 
     ndofs, free = model.count_free_dofs()
-    steps = path.steps
     stats = {
         "dofs": ndofs,
         "free_dofs": free,
@@ -159,12 +146,7 @@ def _result(model: Model, forms: NitscheForms, path: PathSolver, opts: NitscheOp
         "h_min": model.grid.h_min,
         "nitsche_modulus": {"block": model.Eb, "punch": model.Ep},
         "surface_points": int(len(xs)),
-        "newton_iterations": [s.iterations for s in steps],
-        "load_factors": [s.load for s in steps],
-        "friction_strategy": [s.strategy for s in steps],
-        "fixed_point_updates": [s.fixed_point_updates for s in steps],
-        "step_cuts": path.cuts,
-        "linear_solves": path.linear_solves,
+        **path.statistics(),
         "platen_displacement": -float(model.top.value),
         "mpi_size": comm.size,
         **times,
@@ -191,6 +173,20 @@ def _allreduce(comm, a: np.ndarray, op) -> np.ndarray:
     out = np.empty_like(a)
     comm.Allreduce(a, out, op=op)
     return out
+
+
+def stress_field(model: Model, forms: NitscheForms, degree: int):
+    """The stress of each cell's own body and material, interpolated exactly into the DG
+    space of ``degree``, and ``stress_at(points (n, 2)) -> (n, 3)`` (see :func:`_evaluate`)."""
+    S = C.dg_vector_space(model.msh, degree, 3)
+    sigma = fem.Function(S, name="stress")
+    sigma.interpolate(C.expression(forms.stress, S))
+    sigma.x.scatter_forward()
+
+    def stress_at(points: np.ndarray) -> np.ndarray:
+        return _evaluate(model, sigma, points)
+
+    return sigma, stress_at
 
 
 def _evaluate(model: Model, f, points: np.ndarray, prefer_block: bool = True) -> np.ndarray:
