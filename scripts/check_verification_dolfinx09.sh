@@ -9,7 +9,8 @@
 # used read-only: this script mounts its own overlay (the kept state and the pristine root as
 # lower layers, a throw-away upper layer), copies the working tree of hybrid/, verification/,
 # tests/ and pyproject.toml into it, and runs
-#     python3 -m pytest tests/test_verification*.py -m dolfinx    (--all: also the slow ones)
+#     python3 -m pytest tests/test_verification*.py tests/test_pin_verification.py -m dolfinx
+#                                                               (--all: also the slow ones)
 #     python3 -m verification solve ...   serially and under mpirun -n 2, then compares.
 # Logs: /var/tmp/trixie-logs/verification09.log. Exit status 0 only if everything passed.
 set -euo pipefail
@@ -71,7 +72,7 @@ run() {  # run a command inside the chroot, logged
     run "python3 -c 'import dolfinx, ufl, basix; print(\"dolfinx\", dolfinx.__version__, \"ufl\", ufl.__version__, \"basix\", basix.__version__)'"
 } 2>&1 | tee "$LOG"
 rc=0
-run "python3 -m pytest -q -p no:cacheprovider tests/test_verification*.py ${SLOW[*]@Q} ${EXTRA[*]@Q}" 2>&1 | tee -a "$LOG" || rc=1
+run "python3 -m pytest -q -p no:cacheprovider tests/test_verification*.py tests/test_pin_verification.py ${SLOW[*]@Q} ${EXTRA[*]@Q}" 2>&1 | tee -a "$LOG" || rc=1
 for n in 1 2; do
     run "mpirun -n $n python3 -m verification solve --case T2-09 --level 1 --out /tmp/v09_$n" \
         2>&1 | tee -a "$LOG" || rc=1

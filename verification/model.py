@@ -115,6 +115,7 @@ class Model:
         msh.topology.create_connectivity(fdim, tdim)
         msh.topology.create_connectivity(tdim, fdim)
         msh.topology.create_connectivity(0, tdim)
+        msh.topology.create_connectivity(tdim, tdim)   # cell dofs (dolfinx 0.9 needs it)
         cmap = msh.topology.index_map(tdim)
         self.n_owned_cells = cmap.size_local
         self.num_cells_global = cmap.size_global
