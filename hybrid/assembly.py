@@ -11,7 +11,7 @@ import scipy.sparse.linalg as spla
 
 from . import elements
 from .elements import Element, ElementMatrices, element_chunks, element_matrices, partner_element
-from ._validate import integer, real
+from .validate import integer, real
 from .linalg import condition_estimate
 from .materials import Material
 from .mesh import Mesh

@@ -16,7 +16,7 @@ from typing import Any, ClassVar, Union
 
 import numpy as np
 
-from ._validate import boolean, integer, real
+from .validate import boolean, integer, real
 from .linalg import Backend
 from .materials import Material
 

@@ -23,7 +23,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ._validate import boolean, real
+from .validate import boolean, real
 
 __all__ = ["Plane", "Material", "MaterialReading", "paper_material", "STEEL",
            "INCOMPRESSIBILITY_LIMIT"]

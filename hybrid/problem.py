@@ -22,7 +22,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ._validate import real
+from .validate import real
 from .mesh import Mesh
 
 __all__ = ["Axis", "Support", "Driver", "DistributedLoad", "Monitor", "ContactInterface",

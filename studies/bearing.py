@@ -51,7 +51,7 @@ import numpy as np
 
 import hybrid
 from hybrid import Material, PairState, PinCase, Plane
-from hybrid._validate import real
+from hybrid.validate import real
 from hybrid.paper_cases import PAPER_ROWS
 from hybrid.theory import contact_modulus
 

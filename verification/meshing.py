@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hybrid._validate import integer, real
+from hybrid.validate import integer, real
 
 __all__ = ["MeshParams", "TwoBodyGrid", "graded_sizes", "build_grid",
            "PUNCH", "BLOCK", "INTERFACE", "TOP", "BOTTOM", "SYMMETRY", "FAR_SIDE",

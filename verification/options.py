@@ -11,7 +11,7 @@ from dataclasses import asdict, dataclass, fields, replace
 from enum import Enum
 from typing import Any, Mapping
 
-from hybrid._validate import boolean, integer, real
+from hybrid.validate import boolean, integer, real
 
 __all__ = ["FrictionStrategy", "NitscheOptions", "DEFAULT_GAMMA0", "split_changes"]
 

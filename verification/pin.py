@@ -35,7 +35,7 @@ from dolfinx import fem
 from dolfinx import mesh as dmesh
 
 from hybrid import Control, HoleDistribution, PinCase, ReactedEdge
-from hybrid._validate import integer
+from hybrid.validate import integer
 from hybrid.scenes.pin import polar_stress
 
 from . import _compat as C

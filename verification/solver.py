@@ -17,7 +17,7 @@ from mpi4py import MPI
 from dolfinx import fem
 
 from hybrid import Control, ProfileKind, PunchCase, SurfaceDistribution
-from hybrid._validate import real
+from hybrid.validate import real
 
 from . import _compat as C
 from ._logging import quiet_jit

@@ -32,7 +32,7 @@ from enum import Enum
 import numpy as np
 from scipy.integrate import trapezoid
 
-from .._validate import integer, real
+from ..validate import integer, real
 from ..case import CaseData, Control, ElementFamily, Load, LoadSpec, Model, SolverOptions, _check, _enum
 from ..contact import PairState
 from ..core import Timer, solve_problem

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import boolean, integer, real
+from ..validate import boolean, integer, real
 from ..mesh import Mesh, PaddedCells
 from .punch_mesh import _layers, _mirror, _refine, graded_intervals
 

@@ -19,7 +19,7 @@ from enum import Enum
 
 import numpy as np
 
-from .._validate import integer, real
+from ..validate import integer, real
 from ..assembly import edge_load
 from ..case import (CaseData, Control, ElementFamily, Load, LoadSpec, Model,
                     SolverOptions, _check, _enum)

@@ -38,7 +38,7 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipkm1
 
-from .._validate import real
+from ..validate import real
 from ..materials import Material, Plane
 
 __all__ = ["contact_modulus", "dundurs_beta", "hertz_contact", "cattaneo_stick_ratio",

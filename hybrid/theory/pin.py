@@ -39,7 +39,7 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from .._validate import integer, real
+from ..validate import integer, real
 from ..materials import Material
 from .partial_slip import _shear_kappa, contact_modulus
 

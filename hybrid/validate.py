@@ -1,4 +1,5 @@
-"""Checks of user-given scalars shared by the case, option and material dataclasses.
+"""Checks of user-given scalars shared by the case, option and material dataclasses (public:
+:mod:`verification` and the studies validate their options with them too).
 
 Each returns the value as a plain Python ``float``/``int``/``bool`` or raises ``ValueError``
 naming the parameter and the value it got. Numbers may be Python or numpy scalars; strings
