@@ -167,7 +167,7 @@ def _pin(args) -> int:
         raise UsageError(f"--file {args.file}: no such file")
     case = load_pin_file(args.file)
     changes = {k: getattr(args, k) for k in ("mu", "clearance") if getattr(args, k) is not None}
-    case = case.with_(**changes) if changes else case
+    case = case.with_(**changes)
     check_supported(case)
     out = output_dir(args.out) if comm.rank == 0 else Path(args.out)
     res = solve_pin(case, {"degree": args.degree}, level=args.level, comm=comm)

@@ -199,9 +199,7 @@ def _facet_zones(model: PinModel, forms: NitscheForms) -> dict:
         zone = forms.zones[name]
         cols.append(per_cell(zone)[on] / length[on] if zone is not None
                     else np.full(len(on), np.nan))
-    local = np.vstack([cols[0], *cols[1:]]).T
-    rows = model.comm.allgather(local)
-    table = np.vstack(rows)
+    table = np.vstack(model.comm.allgather(np.vstack(cols).T))
     table = table[np.argsort(table[:, 0])]
     keys = ("theta_lo", "theta_hi", "contact", "stick", "slip")
     out = {k: table[:, i] for i, k in enumerate(keys)}
