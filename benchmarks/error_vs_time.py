@@ -11,7 +11,7 @@ Two cases, a ladder of meshes per method, wall time of each solve (mesh to recov
 * frictional: the paper's T2-09 (orthotropic, mu = 0.5); reference = Richardson
   extrapolation of the two finest hybrid ps4 levels (order from the three finest); errors
   in the contact pressure (as above), the shear tau_xy / sigma_AV at the paper's point
-  ``hybrid.paper_cases.FIG7_POINT`` (x/w = 1, y/w = -3/64) just below the punch edge, and the total load for the given
+  ``hybrid.paper.cases.FIG7_POINT`` (x/w = 1, y/w = -3/64) just below the punch edge, and the total load for the given
   indentation.
 
 Writes ``error_vs_time.csv`` (with each solve's time split in ``phases``: hybrid's mesh,
@@ -34,7 +34,7 @@ import hybrid
 from hybrid.theory import rigid_flat_punch_pressure
 
 RIGID = hybrid.Material.isotropic(30000.0, 0.3)
-POINT = np.array([hybrid.paper_cases.FIG7_POINT])
+POINT = np.array([hybrid.paper.cases.FIG7_POINT])
 X_MAX = 0.8
 
 

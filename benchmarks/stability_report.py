@@ -2,11 +2,11 @@
 
     python benchmarks/stability_report.py [--levels 1 2 3] [--out benchmarks/results]
 
-Runs every scenario of :func:`hybrid.stability.scenarios` (nearly incompressible block
+Runs every scenario of :func:`hybrid.paper.stability.scenarios` (nearly incompressible block
 and punch, ps4 and q4; k = E_block / E_punch from 1e-3 to 1e3; G / E down to 1e-4;
 mu = 0 ... inf; indentation 1e-9 and 1e-1; fiber angles 0-90 degrees) on each mesh level,
 with ``SolverOptions.condition_estimate``. Per run it records the wall time, the
-:class:`hybrid.stability.Diagnostics` (equilibrium error, contact and stiffness
+:class:`hybrid.paper.stability.ScenarioDiagnostics` (equilibrium error, contact and stiffness
 condition numbers, rigid-punch pressure error where it applies) and the change of
 sigma_y / sigma_AV (|x|/w <= 0.8) from the previous level, a mesh-convergence estimate. A
 run that raises is recorded with its error message instead (the suite says which case
@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 import hybrid
-from hybrid.stability import X_MAX, diagnose, scenarios
+from hybrid.paper.stability import X_MAX, diagnose, scenarios
 
 FIELDS = ("scenario", "group", "level", "dofs", "status", "time_s", "equilibrium_error",
           "contact_condition", "stiffness_condition", "pressure_error", "mesh_change", "note")

@@ -15,8 +15,9 @@ paper's punch, :mod:`~hybrid.scenes.pin` the pin-loaded hole of a bolted joint,
 scene's case.
 :mod:`~hybrid.strength` turns stresses into ply stresses and failure indices (plies,
 laminates, criteria, characteristic distances).
-:mod:`~hybrid.cli` runs them from the command line, :mod:`~hybrid.theory` has the closed forms
-and :mod:`~hybrid.stability` the extreme-case catalogue and the soundness diagnostics.
+:mod:`~hybrid.cli` runs them from the command line, :mod:`~hybrid.theory` has the closed forms,
+:mod:`~hybrid.stability` the soundness diagnostics of any result, and :mod:`hybrid.paper`
+the paper's Tables 1-2 cases and its catalogue of extreme cases.
 """
 from .assembly import assemble, assemble_stiffness, edge_load, element_stresses, solve_linear
 from .case import ContactAlgorithm, Control, ElementFamily, Load, LoadStep, Model, SolverOptions
@@ -28,7 +29,7 @@ from .elements import ELEMENTS, PS4, PS5, Q4, Q5
 from .linalg import Backend
 from .materials import STEEL, Material, MaterialReading, Plane, paper_material
 from .mesh import Mesh, rectangle_mesh
-from .paper_cases import PAPER_ROWS, paper_case, paper_case_ids
+from .paper.cases import PAPER_ROWS, paper_case, paper_case_ids
 from .results import Result, StepState
 from .scenes import solve
 from .scenes.open_hole import HoleEdge, HoleModel, OpenHoleCase, OpenHoleMeshSpec, OpenHoleResult, solve_open_hole

@@ -31,7 +31,7 @@ from .linalg import Backend
 from .materials import MaterialReading, Plane, paper_material
 from .output import (HYBRID_METHOD, OutputError, claim, closed_stdout, flushed, output_path,
                      prepare_folder)
-from .paper_cases import PAPER_ROWS, paper_case, paper_case_ids
+from .paper.cases import PAPER_ROWS, paper_case, paper_case_ids
 from .scenes import SCENES
 from .scenes.open_hole import OpenHoleCase
 from .scenes.pin import PinCase

@@ -12,7 +12,7 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 import hybrid
-from hybrid.paper_cases import FIG7_POINT
+from hybrid.paper.cases import FIG7_POINT
 from hybrid.theory import edge_slope as loglog_slope
 from hybrid.theory import rigid_flat_punch_pressure as rigid_punch
 
@@ -28,7 +28,7 @@ E_PUNCH = 30.0
 #: Depth of the Fig. 5-6 line x/w = 1 (the paper plots to about y/w = -0.5).
 LINE_DEPTH = 0.5
 
-#: y/w of the Figs. 7-8 point as the paper prints it; we use FIG7_POINT (hybrid.paper_cases),
+#: y/w of the Figs. 7-8 point as the paper prints it; we use FIG7_POINT (hybrid.paper.cases),
 #: the exact 3/64 = 0.046875 that it cuts to five decimals.
 PAPER_FIG7_Y = -0.04687
 
@@ -49,7 +49,7 @@ def paper_case(case_id: str, **kw) -> hybrid.PunchCase:
     return hybrid.paper_case(case_id, **kw)
 
 
-def row(case_id: str) -> hybrid.paper_cases.PaperRow:
+def row(case_id: str) -> hybrid.paper.cases.PaperRow:
     return hybrid.PAPER_ROWS[case_id]
 
 

@@ -1,7 +1,7 @@
 """Fig. 7: tau_xy / sigma_AV at x/w = 1.0, y/w = -3/64 versus the modulus ratio E_y^B / E^A.
 
 The paper prints the point as y/w = -0.04687, 3/64 = 0.046875 cut to five decimals; we use 3/64
-(:data:`hybrid.paper_cases.FIG7_POINT`), and the axis label says so.
+(:data:`hybrid.paper.cases.FIG7_POINT`), and the axis label says so.
 
 E^A = 30e6 psi is the steel punch, E_y^B the block's modulus in the indentation direction,
 so E_y^B / E^A = E_y / 30 (the paper's k for the isotropic rows). Four series, as in the

@@ -54,7 +54,7 @@ import numpy as np
 import hybrid
 from hybrid import Material, PairState, PinCase, Plane
 from hybrid.validate import real
-from hybrid.paper_cases import PAPER_ROWS
+from hybrid.paper.cases import PAPER_ROWS
 from hybrid.strength import (Laminate, Ply, engineering_constants, plate_material, ply_stiffness,
                              rotated_stiffness)
 from hybrid.theory import contact_modulus

@@ -15,7 +15,7 @@ from hybrid.theory import edge_exponent, edge_slope
 
 pytest.importorskip("dolfinx")
 verification = pytest.importorskip("verification")
-from verification.compare import shear_at_point, surface_difference  # noqa: E402
+from verification.paper.compare import shear_at_point, surface_difference  # noqa: E402
 
 pytestmark = [pytest.mark.dolfinx, pytest.mark.slow]
 

@@ -18,9 +18,10 @@ def _modules() -> dict[str, Path]:
     return out
 
 
-def _graph(mods: dict[str, Path]) -> dict[str, set[str]]:
-    """Module -> the modules it imports anywhere in its body (function-level imports too)."""
-    packages = {m for m, p in mods.items() if p.name == "__init__.py"}
+def _graph(mods: dict[str, Path], packages_too: bool = False) -> dict[str, set[str]]:
+    """Module -> the modules it imports anywhere in its body (function-level imports too);
+    a package (its ``__init__``) only with ``packages_too``."""
+    packages = set() if packages_too else {m for m, p in mods.items() if p.name == "__init__.py"}
     graph = {}
     for name, path in mods.items():
         here = name if path.name == "__init__.py" else name.rpartition(".")[0]
@@ -93,10 +94,9 @@ def test_no_hybrid_scene_imports_another_scene():
 
 def test_no_verification_scene_imports_another_and_the_generic_layer_imports_none():
     # verification mirrors hybrid: a scene is verification/scenes/<name>.py with its
-    # <name>_meshing.py and <name>_result.py; the rest of the package (model, forms, nonlinear,
-    # readoff, tags, result, ...) imports no scene, except the registry's users (the package's
-    # entry points, the command line, check_supported's scene list, and the punch-only
-    # catalogue, compare and report tools)
+    # <name>_meshing.py and <name>_result.py; the generic layer (model, forms, nonlinear,
+    # readoff, tags, result, ...: every module but the scenes, the paper package and the
+    # registry's users, the package's entry points and its command line) imports no scene
     graph = _graph(_modules())
     prefix = "verification.scenes."
     scene = {m: m[len(prefix):].removesuffix("_meshing").removesuffix("_result")
@@ -104,7 +104,55 @@ def test_no_verification_scene_imports_another_and_the_generic_layer_imports_non
     crossing = {m: sorted(d for d in graph[m] if d in scene and scene[d] != scene[m])
                 for m in scene}
     assert {m: d for m, d in crossing.items() if d} == {}
-    generic = ("model", "forms", "nonlinear", "readoff", "tags", "result", "options", "errors",
-               "_compat", "_logging", "theory")
-    assert {g: sorted(graph[f"verification.{g}"] & set(scene)) for g in generic} == {
-        g: [] for g in generic}
+    generic = _generic(graph, "verification")
+    assert {"model", "forms", "nonlinear", "readoff", "tags", "result", "support"} <= {
+        g.removeprefix("verification.") for g in generic}
+    assert {g: sorted(graph[g] & set(scene)) for g in generic} == {g: [] for g in generic}
+
+
+#: The modules that use the scene registry (and so import scenes): the packages' entry points
+#: and command lines; hybrid.strength applies the pin scene's result to strength.
+_REGISTRY_USERS = {"hybrid", "hybrid.__main__", "hybrid.cli", "verification",
+                   "verification.__main__", "verification.cli"}
+_PAPER = ("hybrid.paper", "verification.paper")
+
+
+def _generic(graph: dict[str, set[str]], package: str) -> set[str]:
+    """The generic layer of ``package``: every module but its scenes, its paper package, its
+    strength application and the registry's users."""
+    own = (f"{package}.scenes", f"{package}.paper", f"{package}.strength")
+    return {m for m in graph if (m == package or m.startswith(package + "."))
+            and m not in _REGISTRY_USERS and not any(m == o or m.startswith(o + ".") for o in own)}
+
+
+def _in(module: str, packages) -> bool:
+    return any(module == p or module.startswith(p + ".") for p in packages)
+
+
+def test_the_paper_packages_are_imported_only_where_the_papers_data_is_needed():
+    # The paper's data (hybrid.paper: Tables 1-2, the Figs. 7-8 point, the extreme-case
+    # catalogue) and tools (verification.paper: compare, catalogue, report) sit above the
+    # scenes. Inside hybrid and verification they are imported only by
+    #   hybrid (the package):   re-exports paper_case, paper_case_ids, PAPER_ROWS;
+    #   hybrid.cli:             the TOML reader (base = "T1-05", plate_row = "T1-08"), `list`;
+    #   verification.cli:       its `catalogue` sub-command (verification.paper.catalogue);
+    # and by each other. No scene and no module of either generic core imports them.
+    graph = _graph(_modules(), packages_too=True)
+    users = {m for m, deps in graph.items() if _in(m, ("hybrid", "verification"))
+             and not _in(m, _PAPER) and any(_in(d, _PAPER) for d in deps)}
+    assert users == {"hybrid", "hybrid.cli", "verification.cli"}
+    scenes_and_cores = {m for m in graph if _in(m, ("hybrid.scenes", "verification.scenes"))}
+    scenes_and_cores |= _generic(graph, "hybrid") | _generic(graph, "verification")
+    assert {"hybrid.stability", "hybrid.core", "hybrid.output", "verification.model"} <= scenes_and_cores
+    assert {m: sorted(d for d in graph[m] if _in(d, _PAPER)) for m in scenes_and_cores
+            if any(_in(d, _PAPER) for d in graph[m])} == {}
+
+
+def test_the_generic_hybrid_core_imports_no_scene():
+    # hybrid.stability's diagnose works on any scene's result: it imports no scene (it did
+    # import the punch scene for the rigid-punch reference, now in hybrid.paper.stability)
+    graph = _graph(_modules())
+    core = _generic(graph, "hybrid")
+    assert {m: sorted(d for d in graph[m] if _in(d, ("hybrid.scenes",))) for m in core
+            if any(_in(d, ("hybrid.scenes",)) for d in graph[m])} == {}
+

@@ -23,7 +23,7 @@ from scipy.integrate import quad
 from scipy.linalg import solve_banded
 
 import hybrid
-from hybrid.paper_cases import FIG7_POINT
+from hybrid.paper.cases import FIG7_POINT
 from paper_figures import MODULES
 from paper_figures.cache import Cache, code_fingerprint, source_files
 from paper_figures.common import crossings, loglog_slope, paper_case, rigid_punch, row
@@ -381,8 +381,8 @@ def test_code_fingerprint_follows_the_imports(tmp_path):
     # (verification builds its cases with hybrid.scenes.punch, which imports the whole core)
     assert {"hybrid/materials.py", "hybrid/case.py", "hybrid/results.py", "hybrid/scenes/punch.py",
             "verification/scenes/punch.py", "verification/_compat.py", "verification/__init__.py"} <= files
-    assert not files & {"hybrid/cli.py", "hybrid/stability.py",
-                        "verification/report.py", "verification/__main__.py"}
+    assert not files & {"hybrid/cli.py", "hybrid/stability.py", "hybrid/paper/stability.py",
+                        "verification/paper/report.py", "verification/__main__.py"}
 
     def keys():
         return {p: code_fingerprint(p, tmp_path) for p in ("hybrid", "verification")}
@@ -393,7 +393,7 @@ def test_code_fingerprint_follows_the_imports(tmp_path):
 
     base = keys()
     assert base == keys() and "unavailable" not in base.values()
-    for rel, changes in [("verification/report.py", set()), ("hybrid/cli.py", set()),
+    for rel, changes in [("verification/paper/report.py", set()), ("hybrid/cli.py", set()),
                          ("hybrid/stability.py", set()),
                          ("hybrid/materials.py", {"hybrid", "verification"}),
                          ("verification/scenes/punch_meshing.py", {"verification"})]:

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import hybrid
-from hybrid.paper_cases import FIG7_POINT
+from hybrid.paper.cases import FIG7_POINT
 from hybrid.theory import hertz_half_width, rigid_flat_punch_pressure
 from hybrid.cli import load_case_file, main
 from roundoff import roundoff_bound

@@ -1,5 +1,5 @@
-"""Stiff and extreme cases: the catalogue ``hybrid.stability.scenarios()`` on the default
-mesh (``benchmarks/stability_report.py`` runs it over a mesh ladder). Each must give a
+"""Stiff and extreme cases: the paper's catalogue ``hybrid.paper.stability.scenarios()`` on
+the default mesh (``benchmarks/stability_report.py`` runs it over a mesh ladder). Each must give a
 finite, equilibrated, converged answer, or a clear error."""
 import math
 
@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 
 import hybrid
-from hybrid.stability import Reference, diagnose, scenarios
+from hybrid.paper.stability import Reference, scenarios
+from hybrid.paper.stability import diagnose as diagnose_scenario
+from hybrid.stability import diagnose
 from roundoff import roundoff_bound
 
 SCENARIOS = {s.id: s for s in scenarios()}
@@ -28,7 +30,7 @@ def test_scenario_is_sound(scenario):
     # the rigid-punch curve where that applies, except for the displacement element q4,
     # which must be seen to lock (measured 205 %).
     res = hybrid.solve_punch(scenario.case.with_(solver={"condition_estimate": True}))
-    d = diagnose(res, scenario.reference)
+    d = diagnose_scenario(res, scenario.reference)
     assert d.sound(), d
     assert d.stiffness_condition < 1e14, d
     if scenario.reference is Reference.RIGID_PUNCH:
@@ -98,6 +100,19 @@ def test_diagnose_any_scene_and_unloaded_states(case):
     # open hole): the check is alive
     res.u[10] += 1e-3 * np.abs(res.u).max()
     assert not diagnose(res).sound()
+
+
+def test_the_paper_diagnostics_extend_the_generic_ones():
+    # hybrid.paper.stability.diagnose is the generic diagnose (the same numbers, bit for bit)
+    # plus the rigid-punch error, which only a punch result has: a pin result is refused
+    # naming its class, before any work
+    res = hybrid.solve_punch(SCENARIOS["k=1e-3-frictionless"].case.with_(mesh={"level": 0}))
+    generic, paper = diagnose(res), diagnose_scenario(res, Reference.RIGID_PUNCH)
+    assert (paper.equilibrium_error, paper.kkt.maxima(), paper.contact_condition) == (
+        generic.equilibrium_error, generic.kkt.maxima(), generic.contact_condition)
+    assert paper.pressure_error is not None and diagnose_scenario(res).pressure_error is None
+    with pytest.raises(ValueError, match="applies to a punch result, got a PinResult"):
+        diagnose_scenario(hybrid.solve(PIN), Reference.RIGID_PUNCH)
 
 
 @pytest.mark.parametrize("mu", [1.0, 2.0, math.inf], ids=lambda m: f"mu={m}")

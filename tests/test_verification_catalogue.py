@@ -1,5 +1,5 @@
 """The reduced CI set of the extreme-case catalogue through both methods
-(``python -m verification.catalogue`` runs all of it, see benchmarks/results/).
+(``python -m verification.paper.catalogue`` runs all of it, see benchmarks/results/).
 
 FEniCSx P2 on level 0 (smallest cell w/32) against hybrid on level 2: one scenario per
 difficulty the Nitsche solver meets (a block 1000x stiffer than the punch, one 1000x softer,
@@ -18,9 +18,9 @@ import pytest
 
 pytest.importorskip("dolfinx")
 
-from hybrid.stability import scenarios  # noqa: E402
+from hybrid.paper.stability import scenarios  # noqa: E402
 
-from verification.catalogue import Row, run_scenario, write_tables  # noqa: E402
+from verification.paper.catalogue import Row, run_scenario, write_tables  # noqa: E402
 
 pytestmark = pytest.mark.dolfinx
 REPO = Path(__file__).resolve().parents[1]
@@ -64,14 +64,14 @@ def test_tables_are_written(tmp_path):
 
 @pytest.mark.quick
 def test_catalogue_command(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "verification.catalogue", "--out", str(tmp_path),
+    p = subprocess.run([sys.executable, "-m", "verification.paper.catalogue", "--out", str(tmp_path),
                         "--only", "mu=0", "--degree", "1", "--level", "0", "--max-level", "0",
                         "--hybrid-level", "1"], cwd=REPO, capture_output=True, text=True,
                        timeout=600)
     assert p.returncode == 0, p.stderr
     assert p.stdout == "" and "[1/1] mu=0: ok" in p.stderr and "build_ext" not in p.stderr
     assert (tmp_path / "verification_catalogue.md").exists()
-    bad = subprocess.run([sys.executable, "-m", "verification.catalogue", "--out", str(tmp_path),
+    bad = subprocess.run([sys.executable, "-m", "verification.paper.catalogue", "--out", str(tmp_path),
                           "--only", "nothing*"], cwd=REPO, capture_output=True, text=True)
     assert bad.returncode == 2 and bad.stderr.startswith("error: --only")
 
@@ -79,7 +79,7 @@ def test_catalogue_command(tmp_path):
 def test_a_failed_table_write_leaves_the_old_tables(tmp_path, monkeypatch):
     """The tables are written through hybrid.output.write_atomic: a row that cannot be
     formatted leaves the old .csv and .md as they were, and no temporary file."""
-    import verification.catalogue as catalogue
+    import verification.paper.catalogue as catalogue
     old = {name: f"old {name}\n" for name in ("verification_catalogue.csv",
                                               "verification_catalogue.md")}
     for name, text in old.items():

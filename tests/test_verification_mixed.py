@@ -8,10 +8,10 @@ import pytest
 pytest.importorskip("dolfinx")
 
 import hybrid  # noqa: E402
-from hybrid.stability import scenarios  # noqa: E402
+from hybrid.paper.stability import scenarios  # noqa: E402
 
 from verification import solve_punch  # noqa: E402
-from verification.compare import X_MAX, surface_difference  # noqa: E402
+from verification.paper.compare import X_MAX, surface_difference  # noqa: E402
 
 pytestmark = pytest.mark.dolfinx
 

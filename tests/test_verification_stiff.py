@@ -20,7 +20,7 @@ from hybrid import Material
 
 pytest.importorskip("dolfinx")
 import verification  # noqa: E402
-from verification.compare import contact_zone  # noqa: E402
+from verification.paper.compare import contact_zone  # noqa: E402
 
 pytestmark = [pytest.mark.dolfinx, pytest.mark.slow]
 

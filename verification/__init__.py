@@ -31,7 +31,7 @@ Importing this package does not import dolfinx; :func:`solve_punch` does (dolfin
     mpirun -n 2 python -m verification solve --case T2-09 --out DIR      # same answer
     python -m verification pin --file pin.toml --degree 2 --level 1 --out DIR
     python -m verification two-pin --file two_pin.toml --level 0 --out DIR   # hybrid's TOML
-    python -m verification.catalogue --out DIR   # hybrid.stability.scenarios() in both methods
+    python -m verification catalogue --out DIR   # hybrid.paper.stability.scenarios(), both methods
 
 Layers: :mod:`~verification.support` (what is solvable), :mod:`~verification.options`; the
 generic Nitsche layer (no scene): :mod:`~verification.model`, :mod:`~verification.forms`,

@@ -18,7 +18,7 @@ mesh option, ``--theta``, ``--gamma0``, ``--delta``, ``--steps``, ``--strategy``
 ``--ratio``, ``--stick``, ``--mixed``; the file name holds only degree, level and cell) is not
 overwritten without ``--force`` (or another ``--name``); the output is checked before the solve, on rank
 0, and a refusal reaches every rank.
-``catalogue`` runs :mod:`verification.catalogue`.
+``catalogue`` runs :mod:`verification.paper.catalogue`.
 
 Errors are one line on stderr (``error: ...``), no traceback unless ``--debug``: exit code 2
 for usage errors (bad arguments, an unknown case, a missing case file, an invalid value, a
@@ -113,8 +113,8 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for scene in SCENES.values():     # one sub-command per registered scene
         _ARGUMENTS[scene.name](sub.add_parser(scene.command, help=scene.description))
-    c = sub.add_parser("catalogue", help="hybrid.stability.scenarios() through both methods")
-    from .catalogue import add_arguments
+    c = sub.add_parser("catalogue", help="hybrid.paper.stability.scenarios() through both methods")
+    from .paper.catalogue import add_arguments
     add_arguments(c)
     add_common_arguments(c)
     return p
@@ -283,7 +283,7 @@ def main(argv=None) -> int:
     from .scenes import SCENES
     args = _parser().parse_args(argv)
     if args.command == "catalogue":
-        from .catalogue import run_catalogue
+        from .paper.catalogue import run_catalogue
         return run_catalogue(args)
     by_command = {s.command: name for name, s in SCENES.items()}
     return _RUNNERS[by_command[args.command]](args)

@@ -2,15 +2,15 @@
 
 Surface stresses are compared on a common grid of x/w (linear interpolation of each
 result's surface arrays), away from the singular punch edge: ``|x|/w <= xmax``. The shear
-of the paper's Figs. 7-8 is taken at :data:`hybrid.paper_cases.FIG7_POINT`.
+of the paper's Figs. 7-8 is taken at :data:`hybrid.paper.cases.FIG7_POINT`.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from hybrid import PairState
-from hybrid.paper_cases import FIG7_POINT
-from hybrid.stability import X_MAX
+from hybrid.paper.cases import FIG7_POINT
+from hybrid.paper.stability import X_MAX
 
 __all__ = ["surface_difference", "shear_at_point", "contact_zone", "X_MAX"]
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from .scenes.punch import PunchCase
-from .materials import MaterialReading, paper_material
+from ..scenes.punch import PunchCase
+from ..materials import MaterialReading, paper_material
 
 __all__ = ["PaperRow", "PAPER_ROWS", "FIG7_POINT", "paper_case", "paper_case_ids"]
 

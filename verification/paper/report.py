@@ -1,4 +1,4 @@
-"""The verification report: ``python -m verification.report --out DIR`` writes ``DIR/report.md``
+"""The verification report: ``python -m verification.paper.report --out DIR`` writes ``DIR/report.md``
 with figures: hybrid and FEniCSx curves overlaid for the key cases, the agreement table,
 the edge exponents next to the theory, the Nitsche parameter study and (from
 ``benchmarks/results/error_vs_time.csv``, made by ``benchmarks/error_vs_time.py``) error
@@ -14,14 +14,14 @@ from pathlib import Path
 import numpy as np
 
 import hybrid
-from hybrid.paper_cases import FIG7_POINT
+from hybrid.paper.cases import FIG7_POINT
 from hybrid.theory import edge_exponent, edge_slope
 
 from .compare import shear_at_point, surface_difference
 
 KEY_CASES = ["T1-02", "T1-08", "T2-09", "T2-11"]
 HYBRID_LEVEL, FEM = 2, {"degree": 2, "level": 1}
-EVT = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "error_vs_time.csv"
+EVT = Path(__file__).resolve().parents[2] / "benchmarks" / "results" / "error_vs_time.csv"
 
 
 def _edge_shear_ratio(res) -> float:
@@ -60,7 +60,7 @@ def _overlay(results, out: Path) -> str:
 def main(argv=None) -> int:
     import verification
 
-    ap = argparse.ArgumentParser(prog="python -m verification.report", description=__doc__)
+    ap = argparse.ArgumentParser(prog="python -m verification.paper.report", description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("verification_report"))
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
