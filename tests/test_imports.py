@@ -156,3 +156,16 @@ def test_the_generic_hybrid_core_imports_no_scene():
     assert {m: sorted(d for d in graph[m] if _in(d, ("hybrid.scenes",))) for m in core
             if any(_in(d, ("hybrid.scenes",)) for d in graph[m])} == {}
 
+
+def test_no_test_module_imports_another():
+    # what several test modules share (published references, round-off bounds, fixtures) sits
+    # in tests/references.py, tests/roundoff.py, tests/conftest.py: importing a test module
+    # runs its module-level work and ties one module's tests to another's internals
+    tests = {p.stem: p for p in (ROOT / "tests").glob("test_*.py")}
+    found = {}
+    for name, path in tests.items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            mods = ([node.module] if isinstance(node, ast.ImportFrom) and not node.level else
+                    [a.name for a in node.names] if isinstance(node, ast.Import) else [])
+            found.update({name: m for m in mods if m and m.split(".")[0] in tests})
+    assert found == {}

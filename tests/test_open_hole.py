@@ -22,8 +22,8 @@ from hybrid.scenes.open_hole import HoleModel, OpenHoleCase, solve_open_hole
 from hybrid.recovery import polar_stress
 from hybrid.theory.hole import (finite_width_correction, kirsch_stress, open_hole_hoop_stress,
                                 orthotropic_kt)
+from references import FWC_ACCURACY, HOWLAND
 from roundoff import roundoff_bound
-from test_theory_hole import FWC_ACCURACY, HOWLAND
 
 PLY = hybrid.PLY_DATA["T300/5208"]
 PLATES = {"isotropic": hybrid.Material.isotropic(70.0, 0.3, "stress"),

@@ -15,7 +15,7 @@ from hybrid.theory.hole import finite_width_correction, open_hole_hoop_stress, o
 from verification import UnsupportedCase, check_supported
 from verification.scenes.open_hole_result import parabola_peak
 from verification.scenes.open_hole_meshing import QUARTER_FACETS, build_open_hole_grid
-from test_theory_hole import FWC_ACCURACY
+from references import FWC_ACCURACY
 
 PLY = hybrid.PLY_DATA["T300/5208"]            # MPa
 PLATES = {"isotropic": Material.isotropic(70e3, 0.3, "stress"), "UD 0": PLY.material(0.0),

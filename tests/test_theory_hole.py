@@ -10,6 +10,7 @@ from hybrid.strength import PLY_DATA, Laminate, engineering_constants
 from hybrid.theory.hole import (ROOT_SPLIT, characteristic_roots, finite_width_correction,
                                 kirsch_stress, open_hole_hoop_stress, open_hole_stress,
                                 orthotropic_kt)
+from references import FWC_ACCURACY, HOWLAND
 from roundoff import EPS
 
 RNG = np.random.default_rng(22)
@@ -66,18 +67,6 @@ def test_orthotropic_kt(plate):
     # loaded across (along y): the same formula with x and y exchanged, at theta = 0
     kt_y = orthotropic_kt(k["E_y"], k["E_x"], k["G_xy"], k["nu_xy"] * k["E_y"] / k["E_x"])
     assert open_hole_hoop_stress(0.0, m, angle=90.0)[0] == pytest.approx(kt_y, rel=100 * EPS)
-
-
-#: Howland's gross K_T of a long isotropic strip with a central hole under tension, 2R/W = 0.1 ..
-#: 0.5 (R. C. J. Howland, Phil. Trans. R. Soc. A 229 (1930) 49-86; three digits, as tabulated by
-#: the cb-geo MPM documentation, user/validation/explicit/plate-hole/plate-hole.md; the 0.5 value
-#: is Peterson's net K_tn = 2.16 times W / (W - 2R), and Roark's fit of Peterson's chart, K_tn =
-#: 3 - 3.13 d + 3.66 d^2 - 1.53 d^3, gives 4.318 there)
-HOWLAND = {0.1: 3.03, 0.2: 3.14, 0.3: 3.36, 0.4: 3.74, 0.5: 4.32}
-#: the finite-width correction's accuracy in its isotropic limit (Heywood's), for 2R/W <= 0.5:
-#: the largest |Heywood / Howland - 1| below (measured +0.07 / 0.00 / -0.38 / -1.25 / -1.62 % at
-#: 2R/W = 0.1 .. 0.5), rounded up. Tan's paper states its accuracy only qualitatively.
-FWC_ACCURACY = 0.017
 
 
 def _konish_whitney_balance(r: float, kt_inf: float) -> float:
