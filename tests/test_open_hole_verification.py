@@ -80,6 +80,20 @@ def test_parabola_peak_recovers_a_peak_between_samples():
 
 # --- what verification accepts ----------------------------------------------------------------------
 
+@pytest.mark.dolfinx
+@pytest.mark.parametrize("case", [
+    hybrid.PinCase(plate=Material.isotropic(10.0, 0.3, "stress")),
+    hybrid.TwoPinCase(plate=Material.isotropic(10.0, 0.3, "stress")),
+    hybrid.paper_case("T1-01")], ids=["pin", "two-pin", "punch"])
+def test_solve_open_hole_refuses_another_scenes_case_by_name(case):
+    # a pin case has the open hole's plate, width, length and bypass fields: it used to be
+    # solved as an open hole (duck typing); now refused naming its class, before any work
+    pytest.importorskip("dolfinx")
+    import verification
+    with pytest.raises(ValueError, match=f"OpenHoleCase, got a {type(case).__name__}$"):
+        verification.solve_open_hole(case, degree=1, level=0)
+
+
 def test_open_hole_cases_are_supported_and_other_scenes_refused_by_name():
     lam = hybrid.Laminate(PLY, (0, 45, -45, 90, 90, -45, 45, 0))
     for case in (OpenHoleCase(PLATES["isotropic"]), OpenHoleCase(PLY.material(30.0)),
@@ -283,6 +297,12 @@ def test_command_line_solves_hybrids_open_hole_toml(tmp_path, capsys):
                                                              'name = "qi"'))
     assert main(["open-hole", "--file", str(src), "--level", "0", "--out", str(tmp_path)]) == 0
     data = json.loads((tmp_path / "qi.fenicsx-p2-l0.json").read_text())
+    # the method and options the command claims the file for are the ones the result writes:
+    # no contact, so Galerkin, not Nitsche; the same command again may rewrite its own file
+    from verification.scenes.open_hole import open_hole_options_key
+    assert data["meta"]["method"] == "fenicsx-galerkin P2 level 0"
+    assert data["meta"]["options_key"] == open_hole_options_key(2, 0)
+    assert main(["open-hole", "--file", str(src), "--level", "0", "--out", str(tmp_path)]) == 0
     # the quasi-isotropic plate's K_T is 3 (Lekhnitskii): level 0 within 1 % (the 40 R plate:
     # Heywood's finite-width factor +0.25 %; level 0 measured +0.65 %)
     assert data["kt"] == pytest.approx(3.0, rel=0.01) and data["options"]["model"] == "quarter"

@@ -86,7 +86,11 @@ def solve_open_hole(case: OpenHoleCase, degree: int = 2, level: int = 1, *,
                     comm=None) -> OpenHoleVerificationResult:
     """Solve ``case`` with Lagrange elements of ``degree`` (1 or 2) on the mesh ``level``
     (0 .. 6: ``16 * 2**level`` hole facets per quarter; independent of ``case.mesh``).
-    Unsupported cases raise :class:`~verification.UnsupportedCase` at once."""
+    A case of another class is refused (ValueError naming it), unsupported ones raise
+    :class:`~verification.UnsupportedCase`, both at once."""
+    if type(case) is not OpenHoleCase:
+        raise ValueError(f"solve_open_hole solves a hybrid.OpenHoleCase, got a "
+                         f"{type(case).__name__}")
     check_supported(case)
     degree = integer("degree", degree, 1, 2)
     level = integer("mesh level", level, 0, 6)
