@@ -1,4 +1,5 @@
 """Shared fixtures."""
+import os
 from pathlib import Path
 
 import pytest
@@ -22,3 +23,11 @@ def figure_texts(monkeypatch):
 
     monkeypatch.setattr(Figure, "savefig", recording)
     return texts
+
+
+@pytest.fixture
+def umask_022():
+    """The process umask 022 for the test (files then get mode 0644), restored after."""
+    old = os.umask(0o022)
+    yield
+    os.umask(old)

@@ -8,13 +8,6 @@ from hybrid import output
 from hybrid.results import write_json
 
 
-@pytest.fixture
-def umask_022():
-    old = os.umask(0o022)
-    yield
-    os.umask(old)
-
-
 def test_files_get_the_mode_of_the_umask(tmp_path, umask_022):
     path = tmp_path / "r.json"
     write_json(path, {"a": 1})

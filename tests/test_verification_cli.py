@@ -28,13 +28,6 @@ def _dolfinx():
     pytest.importorskip("dolfinx")
 
 
-@pytest.fixture
-def umask_022():
-    old = os.umask(0o022)
-    yield
-    os.umask(old)
-
-
 def test_verification_writes_beside_hybrid_with_meta(tmp_path, umask_022):
     out = tmp_path / "results"
     assert run("solve", "--case", "T2-09", "--level", "0", "--out", str(out),

@@ -75,35 +75,22 @@ def _punch_arguments(s: argparse.ArgumentParser) -> None:
     add_common_arguments(s)
 
 
-def _pin_arguments(q: argparse.ArgumentParser) -> None:
-    q.add_argument("--file", required=True,
-                   help="TOML pin case, as for `python -m hybrid pin --file` (its mesh is ignored)")
-    q.add_argument("--mu", type=float, default=None, help="override the friction coefficient")
-    q.add_argument("--clearance", type=float, default=None, help="override the radial clearance")
-    q.add_argument("--degree", type=int, default=1, choices=(1, 2))
-    q.add_argument("--level", type=int, default=1, help="mesh level (hybrid's pin mesh nodes)")
-    add_output_arguments(q)
-    add_common_arguments(q)
-
-
-def _open_hole_arguments(o: argparse.ArgumentParser) -> None:
-    o.add_argument("--file", required=True, help="TOML open-hole case, as for `python -m hybrid "
-                                                 "open-hole --file` (its mesh is ignored)")
-    o.add_argument("--degree", type=int, default=2, choices=(1, 2))
-    o.add_argument("--level", type=int, default=1,
-                   help="mesh level (16 * 2**level hole facets per quarter)")
-    add_output_arguments(o)
-    add_common_arguments(o)
-
-
-def _two_pin_arguments(t: argparse.ArgumentParser) -> None:
-    t.add_argument("--file", required=True, help="TOML two-pin case, as for `python -m hybrid "
-                                                 "two-pin --file` (its mesh is ignored)")
-    t.add_argument("--degree", type=int, default=2, choices=(1, 2))
-    t.add_argument("--level", type=int, default=0,
-                   help="mesh level (48 * 2**level facets per half hole)")
-    add_output_arguments(t)
-    add_common_arguments(t)
+def _plate_arguments(command: str, degree: int, level: int, level_help: str,
+                     overrides: tuple = ()):
+    """The arguments of a plate scene's sub-command ``command`` (hybrid's): ``--file`` (the
+    TOML case), ``--degree``, ``--level`` with these defaults, the output options, and
+    ``overrides``: ``(option, help)`` pairs of float options replacing the file's values."""
+    def add(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--file", required=True, help=f"TOML {command} case, as for `python -m "
+                                                     f"hybrid {command} --file` (its mesh is "
+                                                     "ignored)")
+        for option, text in overrides:
+            p.add_argument(option, type=float, default=None, help=text)
+        p.add_argument("--degree", type=int, default=degree, choices=(1, 2))
+        p.add_argument("--level", type=int, default=level, help=level_help)
+        add_output_arguments(p)
+        add_common_arguments(p)
+    return add
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -274,8 +261,15 @@ def _two_pin(args) -> int:
 
 
 #: each registered scene's sub-command: its arguments and its run (by scene name)
-_ARGUMENTS = {"punch": _punch_arguments, "pin": _pin_arguments,
-              "open_hole": _open_hole_arguments, "two_pin": _two_pin_arguments}
+_ARGUMENTS = {
+    "punch": _punch_arguments,
+    "pin": _plate_arguments("pin", 1, 1, "mesh level (hybrid's pin mesh nodes)",
+                            (("--mu", "override the friction coefficient"),
+                             ("--clearance", "override the radial clearance"))),
+    "open_hole": _plate_arguments("open-hole", 2, 1,
+                                  "mesh level (16 * 2**level hole facets per quarter)"),
+    "two_pin": _plate_arguments("two-pin", 2, 0, "mesh level (48 * 2**level facets per half hole)"),
+}
 _RUNNERS = {"punch": _solve, "pin": _pin, "open_hole": _open_hole, "two_pin": _two_pin}
 
 
