@@ -8,6 +8,7 @@ test modules import from here, never from each other)."""
 #: 3 - 3.13 d + 3.66 d^2 - 1.53 d^3, gives 4.318 there)
 HOWLAND = {0.1: 3.03, 0.2: 3.14, 0.3: 3.36, 0.4: 3.74, 0.5: 4.32}
 #: the finite-width correction's accuracy in its isotropic limit (Heywood's), for 2R/W <= 0.5:
-#: the largest |Heywood / Howland - 1| (tests/test_theory_hole.py; measured +0.07 / 0.00 / -0.38 / -1.25 / -1.62 % at
-#: 2R/W = 0.1 .. 0.5), rounded up. Tan's paper states its accuracy only qualitatively.
+#: the largest |Heywood / Howland - 1| (tests/test_theory_hole.py; measured +0.07 / 0.00 /
+#: -0.38 / -1.25 / -1.62 % at 2R/W = 0.1 .. 0.5), rounded up. Tan's paper states its accuracy
+#: only qualitatively.
 FWC_ACCURACY = 0.017

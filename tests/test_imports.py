@@ -143,7 +143,8 @@ def test_the_paper_packages_are_imported_only_where_the_papers_data_is_needed():
     assert users == {"hybrid", "hybrid.cli", "verification.cli"}
     scenes_and_cores = {m for m in graph if _in(m, ("hybrid.scenes", "verification.scenes"))}
     scenes_and_cores |= _generic(graph, "hybrid") | _generic(graph, "verification")
-    assert {"hybrid.stability", "hybrid.core", "hybrid.output", "verification.model"} <= scenes_and_cores
+    assert {"hybrid.stability", "hybrid.core", "hybrid.output",
+            "verification.model"} <= scenes_and_cores
     assert {m: sorted(d for d in graph[m] if _in(d, _PAPER)) for m in scenes_and_cores
             if any(_in(d, _PAPER) for d in graph[m])} == {}
 

@@ -1,5 +1,5 @@
-"""The verification report: ``python -m verification.paper.report --out DIR`` writes ``DIR/report.md``
-with figures: hybrid and FEniCSx curves overlaid for the key cases, the agreement table,
+"""The verification report: ``python -m verification.paper.report --out DIR`` writes
+``DIR/report.md`` with figures: hybrid and FEniCSx curves overlaid for the key cases, the agreement table,
 the edge exponents next to the theory, the Nitsche parameter study and (from
 ``benchmarks/results/error_vs_time.csv``, made by ``benchmarks/error_vs_time.py``) error
 against run time for both methods.
