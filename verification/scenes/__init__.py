@@ -1,7 +1,8 @@
 """The scenes verification solves, by hybrid's names (:data:`hybrid.scenes.SCENES`): each its
 hybrid case class, its solver (imported when called: dolfinx loads only then) and its
 sub-command of ``python -m verification``. :func:`verification.solve`, the command line's
-scene sub-commands and :func:`verification.check_supported`'s list of scenes follow it."""
+scene sub-commands, :func:`verification.check_supported`'s list of scenes and the README's
+table of scenes (:func:`scene_table`) follow it."""
 from __future__ import annotations
 
 import importlib
@@ -9,7 +10,7 @@ from dataclasses import dataclass
 
 import hybrid
 
-__all__ = ["Scene", "SCENES", "scene_of"]
+__all__ = ["Scene", "SCENES", "scene_of", "scene_table"]
 
 
 @dataclass(frozen=True)
@@ -55,3 +56,18 @@ def scene_of(case) -> Scene:
             return s
     raise ValueError(f"verification solves no {type(case).__name__}: give one of "
                      f"{', '.join(s.case.__name__ for s in SCENES.values())}")
+
+
+def scene_table() -> str:
+    """The README's table of scenes (Markdown), from both registries: per scene of
+    :data:`hybrid.scenes.SCENES` (verification's are among them) its name, both commands
+    (``-`` where verification has none), its case class and what it solves (hybrid's
+    description). ``python scripts/scene_table.py``
+    writes it into the README."""
+    rows = ["| scene | hybrid | verification | case | what it solves |", "|---|---|---|---|---|"]
+    for name, h in hybrid.scenes.SCENES.items():
+        v = SCENES.get(name)
+        check = f"`python -m verification {v.command} --file case.toml`" if v else "-"
+        rows.append(f"| `{name}` | `python -m hybrid {h.command} --file case.toml` | {check} | "
+                    f"`hybrid.{h.case.__name__}` | {h.description} |")
+    return "\n".join(rows) + "\n"
