@@ -3,6 +3,9 @@
 * Writes are atomic: a temporary file in the target folder, renamed over the target, so a
   failed write never leaves a fragment or a truncated old file; the file gets the mode the
   umask gives (as ``open`` would), and an error names the target, not the temporary file.
+  Every file the packages, studies and paper figures write goes through :func:`write_atomic`:
+  text and bytes directly, tables by :func:`write_csv`, figures by :func:`write_figure`
+  (``tests/test_output.py`` finds any other writer).
 * One naming rule: the stem is the case name with anything but letters, digits, ``-`` and ``_``
   replaced by ``_`` (so no name can leave the output folder), or the case key if nothing is
   left; the method adds a suffix, so the two solvers never write the same file:
@@ -17,7 +20,9 @@
 """
 from __future__ import annotations
 
+import csv
 import hashlib
+import io
 import json
 import os
 import pickle
@@ -25,11 +30,11 @@ import re
 import sys
 import tempfile
 from pathlib import Path
-from typing import Callable, TypeVar
+from typing import Any, Callable, Iterable, Sequence, TypeVar
 
 __all__ = ["OutputError", "HYBRID_METHOD", "fenicsx_method", "stem", "output_path", "claim",
-           "prepare_folder", "write_atomic", "meta", "options_key", "on_root", "closed_stdout",
-           "BROKEN_PIPE_EXIT", "flushed"]
+           "prepare_folder", "write_atomic", "write_csv", "write_figure", "meta", "options_key",
+           "on_root", "closed_stdout", "BROKEN_PIPE_EXIT", "flushed"]
 
 #: ``meta.method`` of hybrid's results.
 HYBRID_METHOD = "hybrid-stress"
@@ -156,6 +161,29 @@ def write_atomic(path: str | os.PathLike, content: str | bytes) -> None:
     except BaseException:
         os.unlink(tmp)
         raise
+
+
+def write_csv(path: str | os.PathLike, header: Sequence[str], rows: Iterable[Sequence]) -> None:
+    """Write a CSV table (the ``csv`` module's dialect: ``\\r\\n`` line ends; cells by ``str``)
+    with one ``header`` row, built in memory and written by :func:`write_atomic`."""
+    table = io.StringIO()
+    writer = csv.writer(table)
+    writer.writerow(list(header))
+    writer.writerows(rows)
+    write_atomic(path, table.getvalue())
+
+
+def write_figure(fig: Any, path: str | os.PathLike, **savefig: Any) -> None:
+    """Write a matplotlib figure in the format of ``path``'s suffix (``.png``, ``.pdf``,
+    ...), rendered in memory by ``fig.savefig(..., **savefig)`` and written by
+    :func:`write_atomic` (no matplotlib import here)."""
+    suffix = Path(path).suffix.lstrip(".")
+    if not suffix:
+        raise ValueError(f"cannot write the figure {path}: no suffix to name its format")
+    buf = io.BytesIO()
+    buf.name = os.fspath(path)        # what the figure is saved as, for whoever looks
+    fig.savefig(buf, format=suffix, **savefig)
+    write_atomic(path, buf.getvalue())
 
 
 def flushed(main_fn: Callable[..., int], *args) -> int:

@@ -20,6 +20,8 @@ from pathlib import Path
 
 import hybrid
 
+from hybrid.output import write_atomic
+
 from . import FIGURES, MODULES, TABLES
 from .cache import Cache, code_fingerprint
 from .common import fig7_point_label
@@ -172,7 +174,7 @@ def write_report(out: Path, cache: Cache, figdata, files, times, errors, claims,
         for k, v in errors.items():
             L += [f"### {k}", "", "```", v.strip(), "```", ""]
     path = out / "report.md"
-    path.write_text("\n".join(L) + "\n")
+    write_atomic(path, "\n".join(L) + "\n")
     return path
 
 

@@ -503,18 +503,15 @@ def markdown(data: dict) -> str:
 
 def write(data: dict, outdir) -> list:
     from pathlib import Path
-    import csv
+
+    from hybrid.output import write_atomic, write_csv
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     p_md = out / "claims.md"
-    p_md.write_text("### Claims of the paper vs our results\n\n" + markdown(data) + "\n")
+    write_atomic(p_md, "### Claims of the paper vs our results\n\n" + markdown(data) + "\n")
     p_csv = out / "claims.csv"
-    with open(p_csv, "w", newline="") as fh:
-        wr = csv.writer(fh)
-        wr.writerow(["id", "claim", "paper", "hybrid", "verification", "verdict", "criterion", "note"])
-        for r in data["rows"]:
-            wr.writerow([r[k] for k in ("id", "claim", "paper", "hybrid", "verification", "verdict",
-                                        "criterion", "note")])
+    keys = ["id", "claim", "paper", "hybrid", "verification", "verdict", "criterion", "note"]
+    write_csv(p_csv, keys, [[r[k] for k in keys] for r in data["rows"]])
     return [p_md, p_csv]
 
 

@@ -8,7 +8,6 @@ colour.
 """
 from __future__ import annotations
 
-import csv
 import os
 from pathlib import Path
 from typing import Iterable, Sequence
@@ -20,6 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import hybrid  # noqa: E402
+from hybrid import output  # noqa: E402
 
 __all__ = ["apply", "new_figure", "save", "write_csv", "case_label", "material_label",
            "COLORS", "SIG_Y", "SIG_X", "TAU", "X_W", "Y_W", "MODULI_NOTE", "HYBRID_NAME",
@@ -152,7 +152,7 @@ def save(fig, outdir: str | os.PathLike, stem: str,
     paths = []
     for ext in ("png", "pdf"):
         p = out / f"{stem}.{ext}"
-        fig.savefig(p, metadata={"CreationDate": None} if ext == "pdf" else None)
+        output.write_figure(fig, p, metadata={"CreationDate": None} if ext == "pdf" else None)
         paths.append(p)
     plt.close(fig)
     if csv_data is not None:
@@ -170,9 +170,5 @@ def write_csv(path: str | os.PathLike, header: Sequence[str], rows: Iterable[Seq
     """Write a plain CSV (NaN / inf written as empty cells)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as fh:
-        wr = csv.writer(fh)
-        wr.writerow(list(header))
-        for r in rows:
-            wr.writerow([_fmt(v) for v in r])
+    output.write_csv(path, header, ([_fmt(v) for v in r] for r in rows))
     return path

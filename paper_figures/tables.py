@@ -4,6 +4,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from hybrid.output import write_atomic
+
 from .style import write_csv
 
 __all__ = ["fmt", "markdown_table", "write_table"]
@@ -39,6 +41,6 @@ def write_table(outdir, stem: str, header, rows, title: str, notes: str = "", di
     if notes:
         md += "\n" + notes.strip() + "\n"
     p_md = outdir / f"{stem}.md"
-    p_md.write_text(md)
+    write_atomic(p_md, md)
     p_csv = write_csv(outdir / f"{stem}.csv", header, rows)
     return [p_md, p_csv]

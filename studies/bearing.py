@@ -41,7 +41,6 @@ on levels 0-5 with its wall times).
 from __future__ import annotations
 
 import argparse
-import csv
 import functools
 import math
 import os
@@ -53,6 +52,7 @@ import numpy as np
 
 import hybrid
 from hybrid import Material, PairState, PinCase, Plane
+from hybrid.output import write_atomic, write_csv, write_figure
 from hybrid.validate import real
 from hybrid.paper.cases import PAPER_ROWS
 from hybrid.strength import (Laminate, Ply, engineering_constants, plate_material, ply_stiffness,
@@ -396,11 +396,8 @@ def _shear_soft(row: dict) -> bool:
 
 
 def _csv(path: Path, rows: list[dict], keys) -> None:
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(keys)
-        w.writerows([[f"{r[k]:.7g}" if isinstance(r[k], float) else r[k] for k in keys]
-                     for r in rows])
+    write_csv(path, keys, [[f"{r[k]:.7g}" if isinstance(r[k], float) else r[k] for k in keys]
+                           for r in rows])
 
 
 PANELS = [("half_angle", "contact half-angle (deg)"), ("p_max", r"peak pressure $p/\sigma_b$"),
@@ -436,7 +433,7 @@ def plot(data: dict, out: Path) -> list[Path]:
     def save(fig, name):
         fig.tight_layout()
         paths.append(out / name)
-        fig.savefig(paths[-1], dpi=110)
+        write_figure(fig, paths[-1], dpi=110)
         plt.close(fig)
 
     # (a) against E_y / E_x (G = 0.7) and against G
@@ -524,7 +521,7 @@ def plot(data: dict, out: Path) -> list[Path]:
         _csv(out / name.replace(".png", ".csv"), rows,
              CSV_KEYS + (["load_parameter"] if key == "clearance" else []))
 
-    (out / "bearing.md").write_text(table(data) + "\n")
+    write_atomic(out / "bearing.md", table(data) + "\n")
     paths.append(out / "bearing.md")
     return paths
 
@@ -565,7 +562,7 @@ def convergence_report(rows: list[dict], default_rows: list[dict], out: Path) ->
         lines += ["", f"Richardson estimate {est:.5f} (order {order:.2f}); error per level: "
                   + ", ".join(f"{r['level']}: {100 * (r['stt_max'] / est - 1):+.2f} %"
                               for r in default_rows)]
-    (out / "convergence.md").write_text("\n".join(lines) + "\n")
+    write_atomic(out / "convergence.md", "\n".join(lines) + "\n")
     _csv(out / "default_case_convergence.csv",
          [r | {"times_s": " ".join(f"{t:.3f}" for t in r["times_s"]),
                "load_average": " ".join(f"{v:.2f}" for v in r["load_average"])} for r in default_rows],

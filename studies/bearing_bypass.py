@@ -39,6 +39,7 @@ import numpy as np
 
 import hybrid
 from hybrid import Laminate, LoadStep, Material, PairState, PinCase, PinMeshSpec
+from hybrid.output import write_atomic, write_figure
 from hybrid.theory import fit_pressure, separation_load
 from studies.bearing import MU, QI_LAYUP, _csv, _fmt, joint_case, measure
 
@@ -215,7 +216,7 @@ def plot(bypass_rows: list[dict], interference_rows: list[dict], out: Path) -> l
     axes[0].legend(fontsize=8, frameon=False)
     fig.tight_layout()
     paths.append(out / "bearing_bypass.png")
-    fig.savefig(paths[-1], dpi=110)
+    write_figure(fig, paths[-1], dpi=110)
     plt.close(fig)
     _csv(out / "bearing_bypass.csv", bypass_rows, [k for k, _ in BYPASS_COLUMNS])
     paths.append(out / "bearing_bypass.csv")
@@ -240,11 +241,11 @@ def plot(bypass_rows: list[dict], interference_rows: list[dict], out: Path) -> l
     ax.legend(fontsize=7, frameon=False)
     fig.tight_layout()
     paths.append(out / "interference_hoop.png")
-    fig.savefig(paths[-1], dpi=110)
+    write_figure(fig, paths[-1], dpi=110)
     plt.close(fig)
     _csv(out / "interference_hoop.csv", interference_rows, list(interference_rows[0]))
     paths.append(out / "interference_hoop.csv")
-    (out / "bearing_bypass.md").write_text(table(bypass_rows, interference_rows))
+    write_atomic(out / "bearing_bypass.md", table(bypass_rows, interference_rows))
     paths.append(out / "bearing_bypass.md")
     return paths
 

@@ -20,7 +20,6 @@ figure module :func:`compute` exposes every number the tests check.
 from __future__ import annotations
 
 import argparse
-import csv
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +27,7 @@ from scipy.integrate import trapezoid
 
 import hybrid
 from hybrid import LoadStep, Material, PairState
+from hybrid.output import write_csv, write_figure
 from hybrid.theory.partial_slip import (cattaneo_stick_ratio, cattaneo_tractions, contact_modulus,
                                         dundurs_beta, fretting_energy, fretting_loop,
                                         goodman_stick_ratio, hertz_contact, spence_stick_ratio)
@@ -202,10 +202,10 @@ def plot(data: dict, out: Path) -> list[Path]:
     ax.legend(fontsize=8, frameon=False, loc="lower center", ncol=2)
     fig.tight_layout()
     paths = [out / "partial_slip_shear.png"]
-    fig.savefig(paths[-1], dpi=150)
+    write_figure(fig, paths[-1], dpi=150)
     plt.close(fig)
-    _csv(out / "partial_slip_shear.csv", ["Q_over_muP", "x_over_a", "q_hybrid_over_mu_p0",
-                                          "q_closed_form_over_mu_p0"], rows_csv)
+    write_csv(out / "partial_slip_shear.csv", ["Q_over_muP", "x_over_a", "q_hybrid_over_mu_p0",
+                                              "q_closed_form_over_mu_p0"], rows_csv)
 
     fr = data["fretting"]
     fig, ax = plt.subplots(figsize=(7.4, 4.6))
@@ -222,19 +222,13 @@ def plot(data: dict, out: Path) -> list[Path]:
     ax.legend(fontsize=8, frameon=False)
     fig.tight_layout()
     paths.append(out / "fretting_loop.png")
-    fig.savefig(paths[-1], dpi=150)
+    write_figure(fig, paths[-1], dpi=150)
     plt.close(fig)
-    _csv(out / "fretting_loop.csv", ["source", "delta_slip", "Q"],
-         [["hybrid", d, q] for d, q in zip(fr["delta_slip"], fr["Q"])]
-         + [["closed_form", d, q] for d, q in zip(fr["delta_closed_form"], fr["Q_closed_form"])])
+    write_csv(out / "fretting_loop.csv", ["source", "delta_slip", "Q"],
+              [["hybrid", d, q] for d, q in zip(fr["delta_slip"], fr["Q"])]
+              + [["closed_form", d, q]
+                 for d, q in zip(fr["delta_closed_form"], fr["Q_closed_form"])])
     return paths
-
-
-def _csv(path: Path, header, rows) -> None:
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(header)
-        w.writerows(rows)
 
 
 def main(argv=None) -> int:

@@ -52,13 +52,13 @@ Writes ``strength_failure.md`` with the tables and run times.
 from __future__ import annotations
 
 import argparse
-import csv
 import time
 from pathlib import Path
 
 import numpy as np
 
 import hybrid
+from hybrid.output import write_atomic, write_csv, write_figure
 from hybrid.problem import line_matrix
 from hybrid.recovery import stress_at
 from hybrid.recovery import polar_stress
@@ -161,10 +161,7 @@ def joint(level: int = 3) -> tuple[list, dict]:
 
 def _joint_report(out: Path, level: int) -> None:
     rows, curves = joint(level)
-    with open(out / "strength_joint.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(out / "strength_joint.csv", list(rows[0]), [list(r.values()) for r in rows])
     lines = [f"# First-ply failure of the IM7/8552 [0/45/-45/90]s pin joint (level {level})", "",
              f"Bearing stress {JOINT_BEARING:g} MPa, neat fit, mu = 0.2; CSS curve R_ot = {R_OT:g} mm, "
              f"R_oc = {R_OC:g} mm (illustrative); failure bearing = {JOINT_BEARING:g} MPa / index.", "",
@@ -173,7 +170,7 @@ def _joint_report(out: Path, level: int) -> None:
     for r in rows:
         lines.append(f"| {r['criterion']} | {r['method']} | {r['index']:.4f} | {r['failure_bearing_MPa']:.1f} | "
                      f"{r['theta']:g} | {r['ply']} ({r['ply_angle']:g} deg) | {r['mode']} | {r['css_mode']} |")
-    (out / "strength_joint.md").write_text("\n".join(lines) + "\n")
+    write_atomic(out / "strength_joint.md", "\n".join(lines) + "\n")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -188,7 +185,7 @@ def _joint_report(out: Path, level: int) -> None:
                  fontsize=10)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "strength_joint.png", dpi=120)
+    write_figure(fig, out / "strength_joint.png", dpi=120)
     plt.close(fig)
 
 
@@ -236,40 +233,37 @@ def _failure_report(out: Path, level: int) -> None:
     n = len(lam.angles)
     shown = range(n // 2) if lam.symmetric else range(n)
     fig, axes = plt.subplots(1, len(fails), figsize=(12, 4.4), sharey=True)
-    with open(out / "strength_plies.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["fit", "failure_bearing_MPa", "theta_deg", "r_mm"]
-                   + [f"index_ply{k}_{lam.angles[k]:g}deg" for k in range(n)])
-        for ax, (fit, fl) in zip(axes, fails.items()):
-            ev = fl.evaluation
-            for i in range(len(ev.theta)):
-                w.writerow([fit, fl.bearing_stress, ev.theta[i], ev.r[i]] + list(ev.index[i]))
-            for k in shown:
-                ax.plot(ev.theta, ev.index[:, k], label=f"ply {k} ({lam.angles[k]:g} deg)"
-                        + (f" = ply {n - 1 - k}" if lam.symmetric else ""))
-            ax.plot([fl.theta], [1.0], "k*", ms=12,
-                    label=f"first failure: {fl.theta:g} deg, ply {fl.ply}, {fl.mode.name.lower()}")
-            ax.set_title(f"{fit}: failure at S_b = {fl.bearing_stress:.1f} MPa\n"
-                         f"(scaling the path's end state: {fl.proportional_bearing_stress:.1f} MPa)",
-                         fontsize=9)
-            ax.set_xlabel("theta on the characteristic curve (deg from the bearing direction)")
-            ax.legend(fontsize=7)
-        axes[0].set_ylabel("Tsai-Wu failure index at the failure load")
+    table = []
+    for ax, (fit, fl) in zip(axes, fails.items()):
+        ev = fl.evaluation
+        table += [[fit, fl.bearing_stress, ev.theta[i], ev.r[i]] + list(ev.index[i])
+                  for i in range(len(ev.theta))]
+        for k in shown:
+            ax.plot(ev.theta, ev.index[:, k], label=f"ply {k} ({lam.angles[k]:g} deg)"
+                    + (f" = ply {n - 1 - k}" if lam.symmetric else ""))
+        ax.plot([fl.theta], [1.0], "k*", ms=12,
+                label=f"first failure: {fl.theta:g} deg, ply {fl.ply}, {fl.mode.name.lower()}")
+        ax.set_title(f"{fit}: failure at S_b = {fl.bearing_stress:.1f} MPa\n"
+                     f"(scaling the path's end state: {fl.proportional_bearing_stress:.1f} MPa)",
+                     fontsize=9)
+        ax.set_xlabel("theta on the characteristic curve (deg from the bearing direction)")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("Tsai-Wu failure index at the failure load")
+    write_csv(out / "strength_plies.csv", ["fit", "failure_bearing_MPa", "theta_deg", "r_mm"]
+              + [f"index_ply{k}_{lam.angles[k]:g}deg" for k in range(n)], table)
     fig.suptitle(f"IM7/8552 [0/45/-45/90]s pin joint, mu = 0.2, level {level}: ply failure index "
                  f"round the hole at first-ply failure\n(CSS curve R_ot = {R_OT:g} mm, "
                  f"R_oc = {R_OC:g} mm, illustrative)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(out / "strength_plies.png", dpi=120)
+    write_figure(fig, out / "strength_plies.png", dpi=120)
     plt.close(fig)
 
-    with open(out / "strength_envelope.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["method", "ratio", "bypass_strain", "bypass_MPa", "failure_bearing_MPa",
-                    "theta_deg", "ply", "mode"])
-        for name, env in envs.items():
-            for i in range(len(env.ratio)):
-                w.writerow([name, env.ratio[i], env.bypass_strain[i], env.bypass_stress[i],
-                            env.bearing_stress[i], env.theta[i], env.ply[i], Mode(env.mode[i]).name])
+    write_csv(out / "strength_envelope.csv",
+              ["method", "ratio", "bypass_strain", "bypass_MPa", "failure_bearing_MPa",
+               "theta_deg", "ply", "mode"],
+              [[name, env.ratio[i], env.bypass_strain[i], env.bypass_stress[i],
+                env.bearing_stress[i], env.theta[i], env.ply[i], Mode(env.mode[i]).name]
+               for name, env in envs.items() for i in range(len(env.ratio))])
     fig, ax = plt.subplots(figsize=(8, 5.5))
     colors = dict(zip(envs, ("C0", "C2", "C3")))
     markers = {Mode.FIBRE_COMPRESSION: "v", Mode.MATRIX_TENSION: "o", Mode.FIBRE_TENSION: "^",
@@ -296,7 +290,7 @@ def _failure_report(out: Path, level: int) -> None:
                  "illustrative), bypass applied with the bearing load", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "strength_envelope.png", dpi=120)
+    write_figure(fig, out / "strength_envelope.png", dpi=120)
     plt.close(fig)
 
     lines = [f"# First-ply failure along the load path and the bearing-bypass envelope (level {level})", "",
@@ -316,7 +310,7 @@ def _failure_report(out: Path, level: int) -> None:
         lines.append(f"| {r:.3f} | " + " | ".join(
             f"{env.bearing_stress[i]:.1f}, {env.theta[i]:g} deg, "
             f"{Mode(env.mode[i]).name.lower()}" for env in envs.values()) + " |")
-    (out / "strength_failure.md").write_text("\n".join(lines) + "\n")
+    write_atomic(out / "strength_failure.md", "\n".join(lines) + "\n")
 
 
 def main(argv=None) -> int:
@@ -344,10 +338,7 @@ def main(argv=None) -> int:
             for level in args.levels:
                 rows.append(compare(name, load, level, args.size))
                 print(rows[-1], flush=True)
-    with open(args.out / "strength_holes.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(args.out / "strength_holes.csv", list(rows[0]), [list(r.values()) for r in rows])
     lines = [f"# Ply strains round a hole: hybrid (plate {args.size:g} R) against Lekhnitskii's "
              "infinite plate", "",
              "Errors: the largest |difference| over angles (and plies) / the largest value. "
@@ -361,7 +352,7 @@ def main(argv=None) -> int:
                      f"{r['hoop_peak']:.4f} | {100 * r['hoop_err']:.2f} % | "
                      f"{100 * r['ply_strain_err_d0.2']:.2f} % ({100 * r['ply_strain_err_d0.2_off_axis']:.2f} %) | "
                      f"{100 * r['ply_strain_err_d0.5']:.2f} % ({100 * r['ply_strain_err_d0.5_off_axis']:.2f} %) |")
-    (args.out / "strength_holes.md").write_text("\n".join(lines) + "\n")
+    write_atomic(args.out / "strength_holes.md", "\n".join(lines) + "\n")
     return 0
 
 

@@ -35,6 +35,7 @@ from pathlib import Path
 
 import hybrid
 from hybrid import Laminate, Load, Material, PinCase, TwoPinCase
+from hybrid.output import write_figure
 from hybrid.theory.joint import rigid_link_loads
 from studies.bearing import QI_LAYUP, _csv
 
@@ -122,7 +123,7 @@ def plot(rows: list[dict], C: dict, out: Path) -> list[Path]:
     ax.legend(fontsize=8, frameon=False, loc="center right")
     fig.tight_layout()
     paths = [out / "two_pin.png", out / "two_pin.csv"]
-    fig.savefig(paths[0], dpi=110)
+    write_figure(fig, paths[0], dpi=110)
     plt.close(fig)
     _csv(paths[1], rows, list(rows[0]))
     return paths

@@ -18,7 +18,8 @@ def figure_texts(monkeypatch):
     savefig = Figure.savefig
 
     def recording(fig, fname, *args, **kwargs):
-        texts[Path(fname).name] = [t.get_text() for t in fig.findobj(Text)]
+        # hybrid.output.write_figure renders into a buffer named after the file
+        texts[Path(getattr(fname, "name", fname)).name] = [t.get_text() for t in fig.findobj(Text)]
         return savefig(fig, fname, *args, **kwargs)
 
     monkeypatch.setattr(Figure, "savefig", recording)

@@ -176,3 +176,131 @@ def test_a_file_of_the_same_case_with_other_options_is_kept_without_force(tmp_pa
         with pytest.raises(output.OutputError, match="with other options.*--name.*--force"):
             output.claim(path, "k1", method, force=False, options_key=held)
     assert output.claim(path, "k1", method, force=True, options_key=other) == path
+
+
+# --- one output layer: every file written through hybrid.output ---------------------------------
+
+def test_write_csv_is_the_csv_modules_table_written_atomically(tmp_path):
+    import csv
+    rows = [["a", 1.5, 2], ["b,c", float("nan"), None]]
+    path = tmp_path / "t.csv"
+    path.write_text("old\n")
+    with pytest.raises(ZeroDivisionError):
+        output.write_csv(path, ["name", "x", "n"], ([r[0], 1 / 0] for r in rows))
+    assert path.read_text() == "old\n"           # a failing table leaves the old file
+    output.write_csv(path, ["name", "x", "n"], rows)
+    with open(tmp_path / "ref.csv", "w", newline="") as fh:     # what the packages wrote before
+        w = csv.writer(fh)
+        w.writerow(["name", "x", "n"])
+        w.writerows(rows)
+    assert path.read_bytes() == (tmp_path / "ref.csv").read_bytes()
+
+
+def test_write_figure_renders_in_memory_and_keeps_the_old_file_on_failure(tmp_path):
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    path = tmp_path / "f.png"
+    output.write_figure(fig, path, dpi=50)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    good = path.read_bytes()
+    with pytest.raises(ValueError, match="no suffix"):
+        output.write_figure(fig, tmp_path / "f")
+    plt.close(fig)
+    fig.savefig = lambda buf, **kw: (buf.write(b"half a png"), 1 / 0)    # a failing render
+    with pytest.raises(ZeroDivisionError):
+        output.write_figure(fig, path)
+    assert path.read_bytes() == good and sorted(p.name for p in tmp_path.iterdir()) == ["f.png"]
+
+
+#: the folders whose files write outputs (benchmarks/ writes its own timing tables: not yet
+#: routed, see the issue's closing note)
+_WRITERS = ("hybrid", "verification", "studies", "paper_figures")
+#: calls that write a file by themselves, outside the shared layer
+_BYPASS_ATTRS = {"write_text", "write_bytes", "savefig", "to_csv", "savetxt", "savez",
+                 "savez_compressed", "dump", "tofile"}
+
+
+def _bypasses(root) -> list[str]:
+    import ast
+    found = []
+    for pkg in _WRITERS:
+        for path in sorted((root / pkg).rglob("*.py")):
+            rel = path.relative_to(root).as_posix()
+            if rel == "hybrid/output.py":
+                continue
+            for node in ast.walk(ast.parse(path.read_text())):
+                if not isinstance(node, ast.Call):
+                    continue
+                f = node.func
+                into_buffer = (node.args and isinstance(node.args[0], ast.Name)
+                               and node.args[0].id == "buf")     # rendered in memory first
+                if isinstance(f, ast.Attribute) and f.attr in _BYPASS_ATTRS and not into_buffer:
+                    found.append(f"{rel}:{node.lineno} .{f.attr}(")
+                elif isinstance(f, ast.Name) and f.id == "open":
+                    mode = node.args[1] if len(node.args) > 1 else next(
+                        (k.value for k in node.keywords if k.arg == "mode"), None)
+                    if isinstance(mode, ast.Constant) and set(str(mode.value)) & set("wax+"):
+                        found.append(f"{rel}:{node.lineno} open(..., {mode.value!r})")
+    return found
+
+
+def test_every_file_is_written_through_the_output_layer():
+    # hybrid, verification, studies and paper_figures write text, tables and figures only
+    # through hybrid.output (write_atomic, write_csv, write_figure, and what builds on them:
+    # write_json, write_vtu): atomic, with the umask's mode. (dolfinx's XDMF writer, behind
+    # verification._compat.write_xdmf, writes its .xdmf/.h5 pair itself.)
+    from pathlib import Path
+    assert _bypasses(Path(__file__).resolve().parents[1]) == []
+
+
+def test_the_bypass_finder_sees_each_kind(tmp_path):
+    pkg = tmp_path / "studies"
+    pkg.mkdir()
+    (pkg / "x.py").write_text('open("a", "w")\nopen("b")\np.write_text("s")\nfig.savefig(p)\n'
+                              'json.dump(d, fh)\nopen(p, mode="a")\nnp.savez(buf, a=1)\n')
+    for other in _WRITERS:
+        (tmp_path / other).mkdir(exist_ok=True)
+    assert _bypasses(tmp_path) == ["studies/x.py:1 open(..., 'w')", "studies/x.py:3 .write_text(",
+                                   "studies/x.py:4 .savefig(", "studies/x.py:5 .dump(",
+                                   "studies/x.py:6 open(..., 'a')"]
+
+
+def _result_classes():
+    import hybrid
+    import verification
+    return {"punch": (hybrid.PunchResult, verification.VerificationResult),
+            "pin": (hybrid.PinResult, verification.PinVerificationResult),
+            "open_hole": (hybrid.OpenHoleResult, verification.OpenHoleVerificationResult),
+            "two_pin": (hybrid.TwoPinResult, verification.TwoPinVerificationResult)}
+
+
+def test_every_scene_has_its_result_classes_in_both_methods():
+    import hybrid
+    assert set(_result_classes()) == set(hybrid.scenes.SCENES)
+
+
+_NO_PIN_NORMALIZATION = pytest.mark.xfail(
+    strict=True, reason="hybrid.PinResult.DESCRIPTION has no normalization entry "
+    "(hybrid/scenes/pin.py, left to the scene-description change); verification's pin has one")
+
+
+@pytest.mark.parametrize("scene", [pytest.param(s, marks=_NO_PIN_NORMALIZATION) if s == "pin" else s
+                                   for s in sorted(_result_classes())])
+def test_both_methods_describe_a_scenes_numbers_under_the_same_meta_keys(scene):
+    # one JSON schema per scene: the meta block the two solvers write has the same description
+    # keys (hybrid's own "validity" and the verification punch's "steps" aside)
+    h, v = (set(c.DESCRIPTION) - {"validity", "steps"} for c in _result_classes()[scene])
+    assert h == v and {"units", "signs"} <= h
+
+
+@pytest.mark.xfail(strict=True, reason="hybrid.PinResult has no normalization entry, and the "
+                   "open hole's and two-pin's results spell it 'normalisation' (both methods): "
+                   "their DESCRIPTION is in hybrid/scenes and verification/scenes, left to the "
+                   "scene-description change")
+def test_every_result_names_its_units_signs_and_normalization():
+    missing = {c.__name__: sorted({"units", "signs", "normalization"} - set(c.DESCRIPTION))
+               for pair in _result_classes().values() for c in pair}
+    assert {k: v for k, v in missing.items() if v} == {}

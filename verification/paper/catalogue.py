@@ -18,9 +18,7 @@ either way). ``--only 'k=*,angle=30'`` picks scenarios by id (globs).
 from __future__ import annotations
 
 import argparse
-import csv
 import fnmatch
-import io
 import math
 import sys
 import time
@@ -28,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import hybrid
-from hybrid.output import write_atomic
+from hybrid.output import write_atomic, write_csv
 from hybrid.paper.cases import FIG7_POINT
 from hybrid.paper.stability import Reference, diagnose, scenarios
 
@@ -153,11 +151,8 @@ def _csv_row(r: Row) -> list:
 
 def write_tables(rows: list[Row], out: Path, header: list[str]) -> None:
     """Write ``out/verification_catalogue.csv`` and ``.md`` (``header``: the .md's opening
-    lines), each built in memory and written atomically (hybrid.output.write_atomic)."""
-    table = io.StringIO()
-    wr = csv.writer(table)
-    wr.writerow(_CSV)
-    wr.writerows(_csv_row(r) for r in rows)
+    lines), each built in memory and written atomically (hybrid.output)."""
+    table = [_csv_row(r) for r in rows]
     lines = [*header, "",
              "| scenario | group | hybrid | verification: Newton iterations (load steps) | "
              "time hybrid / verification (s) | max d(sigma_y/sigma_AV), abs(x)/w <= 0.8, by "
@@ -174,7 +169,7 @@ def write_tables(rows: list[Row], out: Path, header: list[str]) -> None:
             f"{_fmt(r.hybrid_time, '.2f')} / {_fmt(r.verification_time, '.1f')} | "
             f"{levels or '-'} | {_fmt(r.hybrid_change)} | "
             f"{_fmt(r.tau_hybrid, '.3f')} / {_fmt(r.tau_verification, '.3f')} | {agree} |")
-    write_atomic(out / f"{STEM}.csv", table.getvalue())
+    write_csv(out / f"{STEM}.csv", _CSV, table)
     write_atomic(out / f"{STEM}.md", "\n".join(lines) + "\n")
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 import hybrid
+from hybrid.output import prepare_folder, write_atomic, write_figure
 from hybrid.paper.cases import FIG7_POINT
 from hybrid.theory import edge_exponent, edge_slope
 
@@ -52,7 +53,7 @@ def _overlay(results, out: Path) -> str:
     for ax, lim in zip(axes, ((0, 3), (-1, 4), (-2, 0.5))):
         ax.set_ylim(*lim)  # the edge node is singular; its value is off the scale
     axes[0].legend(fontsize=8, ncol=2)
-    fig.savefig(out / "overlay_surface.png", dpi=110)
+    write_figure(fig, out / "overlay_surface.png", dpi=110)
     plt.close(fig)
     return "overlay_surface.png"
 
@@ -63,7 +64,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m verification.paper.report", description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("verification_report"))
     args = ap.parse_args(argv)
-    args.out.mkdir(parents=True, exist_ok=True)
+    args.out = prepare_folder(args.out)
     t0 = time.perf_counter()
     results = {cid: (hybrid.solve_punch(hybrid.paper_case(cid, mesh={"level": HYBRID_LEVEL})),
                      verification.solve_punch(hybrid.paper_case(cid), **FEM)) for cid in KEY_CASES}
@@ -105,7 +106,7 @@ def main(argv=None) -> int:
     else:
         lines.append("Run `python benchmarks/error_vs_time.py` first.")
     lines += ["", f"Generated in {time.perf_counter() - t0:.0f} s."]
-    (args.out / "report.md").write_text("\n".join(lines) + "\n")
+    write_atomic(args.out / "report.md", "\n".join(lines) + "\n")
     print(f"wrote {args.out / 'report.md'}")
     return 0
 
