@@ -12,7 +12,8 @@ problem. Scenes (:mod:`hybrid.scenes`) build problems: :mod:`~hybrid.scenes.punc
 paper's punch, :mod:`~hybrid.scenes.pin` the pin-loaded hole of a bolted joint,
 :mod:`~hybrid.scenes.open_hole` the open hole under a bypass stress,
 :mod:`~hybrid.scenes.two_pin` two pins in a row behind one rigid link; :func:`solve` runs any
-scene's case.
+scene's case, :func:`describe` gives its solver-neutral description
+(:mod:`~hybrid.description`, read by both solvers; :mod:`~hybrid.discretize` is hybrid's reading).
 :mod:`~hybrid.strength` turns stresses into ply stresses and failure indices (plies,
 laminates, criteria, characteristic distances).
 :mod:`~hybrid.cli` runs them from the command line, :mod:`~hybrid.theory` has the closed forms
@@ -30,7 +31,7 @@ from .materials import STEEL, Material, MaterialReading, Plane, paper_material
 from .mesh import Mesh, rectangle_mesh
 from .paper_cases import PAPER_ROWS, paper_case, paper_case_ids
 from .results import Result, StepState
-from .scenes import solve
+from .scenes import describe, solve
 from .scenes.open_hole import HoleEdge, HoleModel, OpenHoleCase, OpenHoleMeshSpec, OpenHoleResult, solve_open_hole
 from .scenes.pin import (HoleDistribution, PinCase, PinMeshSpec, PinResult, PinStep, ReactedEdge, solve_pin,
                          solve_pins)
@@ -58,5 +59,5 @@ __all__ = [
     "Ply", "Laminate", "PLY_DATA",
     "OpenHoleCase", "OpenHoleMeshSpec", "HoleModel", "solve_open_hole", "OpenHoleResult", "HoleEdge",
     "TwoPinCase", "TwoPinMeshSpec", "solve_two_pin", "TwoPinResult", "TwoPinHoleEdge",
-    "solve",
+    "solve", "describe",
 ]

@@ -8,12 +8,13 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Callable
 
+from . import open_hole, pin, punch, two_pin
 from .open_hole import OpenHoleCase, solve_open_hole
 from .pin import PinCase, solve_pin
 from .punch import PunchCase, solve_punch
 from .two_pin import TwoPinCase, solve_two_pin
 
-__all__ = ["Scene", "SCENES", "SOLVERS", "scene_of", "solve"]
+__all__ = ["Scene", "SCENES", "SOLVERS", "scene_of", "solve", "describe"]
 
 _DATA = Path(__file__).resolve().parent.parent / "data"
 
@@ -25,8 +26,10 @@ class Scene:
     ``name``: the scene's name (``example --scene``, the registry key); ``command``: its
     sub-command of ``python -m hybrid``; ``case``: its case dataclass; ``solve``: its solver
     (``solve(case, **options)``); ``example``: a commented TOML case file (in ``hybrid/data``);
-    ``description``: one line for ``--help``; ``file_keys``: top-level TOML keys beyond the
-    case's own fields (e.g. ``plate_row``, a paper table row for the plate).
+    ``description``: one line for ``--help``; ``describe``: its case's solver-neutral
+    description (``describe(case) -> SceneDescription``, :mod:`hybrid.description`);
+    ``file_keys``: top-level TOML keys beyond the case's own fields (e.g. ``plate_row``, a
+    paper table row for the plate).
     """
 
     name: str
@@ -35,6 +38,7 @@ class Scene:
     solve: Callable
     example: Path
     description: str
+    describe: Callable
     file_keys: frozenset = frozenset()
 
     @property
@@ -49,14 +53,17 @@ _PLATE_ROW = frozenset({"plate_row", "reading", "angle", "plane"})
 SCENES = {s.name: s for s in (
     Scene("punch", "solve", PunchCase, solve_punch, _DATA / "example_case.toml",
           "an elastic punch pressed into an orthotropic block (the paper's problem)",
-          frozenset({"base", "reading", "angle"})),
+          punch.describe, frozenset({"base", "reading", "angle"})),
     Scene("pin", "pin", PinCase, solve_pin, _DATA / "example_pin.toml",
-          "a pin-loaded hole (bolted-joint bearing; clearance, interference, bypass)", _PLATE_ROW),
+          "a pin-loaded hole (bolted-joint bearing; clearance, interference, bypass)", pin.describe,
+          _PLATE_ROW),
     Scene("open_hole", "open-hole", OpenHoleCase, solve_open_hole,
           _DATA / "example_open_hole.toml",
-          "an open hole under a bypass stress (its stress concentration)", _PLATE_ROW),
+          "an open hole under a bypass stress (its stress concentration)", open_hole.describe,
+          _PLATE_ROW),
     Scene("two_pin", "two-pin", TwoPinCase, solve_two_pin, _DATA / "example_two_pin.toml",
-          "two pinned holes in a row behind one rigid link (the load share)", _PLATE_ROW),
+          "two pinned holes in a row behind one rigid link (the load share)", two_pin.describe,
+          _PLATE_ROW),
 )}
 
 #: The solver of each scene's case class.
@@ -76,3 +83,8 @@ def solve(case, **options):
     """Solve ``case`` with its scene's solver (:data:`SCENES`); ``options`` (e.g.
     ``progress``) go to that solver."""
     return scene_of(case).solve(case, **options)
+
+
+def describe(case):
+    """The solver-neutral description of ``case`` by its scene (:mod:`hybrid.description`)."""
+    return scene_of(case).describe(case)

@@ -18,18 +18,22 @@ detected (no error; the linear response is returned).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from enum import Enum
 
 import numpy as np
 from scipy.integrate import trapezoid
 
-from ..assembly import edge_load
 from ..case import CaseData, ElementFamily, LaminatePlate, SolverOptions, _check, _enum
 from ..contact import PathStep
 from ..core import Timer, solve_problem
 from ..materials import Material
-from ..problem import Axis, ContactProblem, DistributedLoad, Support
+from ..problem import ContactProblem
+from .. import discretize
+from ..case import Control
+from ..description import (Arc, Boundary, BoundarySupport, ChannelStep, Extent, Readout, Region,
+                           SceneDescription, Segment, Site, SupportKind, Traction)
 from ..recovery import polar_stress, stress_at
 from ..results import PlyReadout, Result, StepState
 from ..strength import Laminate
@@ -124,23 +128,53 @@ class OpenHoleCase(LaminatePlate, CaseData):
         return super().from_dict(data)
 
 
+def describe(case: OpenHoleCase) -> SceneDescription:
+    """The solver-neutral description of ``case`` (:mod:`hybrid.description`): the plate (the
+    quarter x, y >= 0 or the full plate) with its traction-free ``hole``, the ``bypass``
+    traction on the ends, symmetry rollers on the quarter's axes or two anchors on the full
+    plate; no contact, no driver."""
+    R, a, b = case.radius, 0.5 * case.length, 0.5 * case.width
+    full = case.full_model
+    boundaries = [Boundary("hole", [Arc((0.0, 0.0), R, 0.0, (2.0 if full else 0.5) * math.pi)]),
+                  Boundary("right edge", [Segment((a, -b if full else 0.0), (a, b))]),
+                  Boundary("top edge", [Segment((-a if full else 0.0, b), (a, b))])]
+    tractions = [Traction("bypass", "right edge", (1.0, 0.0))]
+    if full:
+        boundaries += [Boundary("left edge", [Segment((-a, -b), (-a, b))]),
+                       Boundary("bottom edge", [Segment((-a, -b), (a, -b))])]
+        tractions.append(Traction("bypass", "left edge", (-1.0, 0.0)))
+        supports = (BoundarySupport(Site("left edge", (-a, 0.0)), SupportKind.FIXED),
+                    BoundarySupport(Site("right edge", (a, 0.0)), SupportKind.ROLLER_Y))
+        symmetry = ()
+    else:
+        boundaries += [Boundary("symmetry x = 0", [Segment((0.0, R), (0.0, b))]),
+                       Boundary("symmetry y = 0", [Segment((R, 0.0), (a, 0.0))])]
+        supports = (BoundarySupport("symmetry x = 0", SupportKind.ROLLER_X),
+                    BoundarySupport("symmetry y = 0", SupportKind.ROLLER_Y))
+        symmetry = ("symmetry x = 0", "symmetry y = 0")
+    return SceneDescription(
+        "open_hole", Extent.FULL if full else Extent.QUARTER, symmetry,
+        (Region("plate", case.plate, tuple(b.name for b in boundaries)),), tuple(boundaries),
+        supports, (), tuple(tractions), (), (ChannelStep(Control.FORCE, {"bypass": case.bypass}),),
+        Readout(("hole", "kt", "kt_theta", "kt_net", "net_section", "channels"),
+                OpenHoleResult.DESCRIPTION["normalisation"],
+                "tension positive; theta degrees counter-clockwise from the load axis +x"))
+
+
 def open_hole_problem(case: OpenHoleCase) -> tuple[ContactProblem, list[PathStep], OpenHoleMesh]:
-    """The core's (linear) problem, its one-step load path and the mesh for ``case``."""
+    """The core's (linear) problem, its one-step load path and the mesh for ``case``, from its
+    description (:func:`describe`)."""
+    desc = describe(case)
     om = build_open_hole_mesh(case.radius, case.width, case.length, full=case.full_model,
                               level=case.mesh.level)
     mesh = om.mesh
-    unit = edge_load(mesh, om.right, (1.0, 0.0))
-    if om.full:
-        unit = unit + edge_load(mesh, om.left, (-1.0, 0.0))
-        supports = (Support("anchor x", [om.origin_left], Axis.X),
-                    Support("anchor y", [om.origin_left, om.origin_right], Axis.Y))
-    else:
-        supports = (Support("symmetry x = 0", om.symmetry_x, Axis.X),
-                    Support("symmetry y = 0", om.symmetry_y, Axis.Y))
+    sites = {"hole": om.hole, "right edge": om.right, "left edge": om.left,
+             "symmetry x = 0": om.symmetry_x, "symmetry y = 0": om.symmetry_y}
     problem = ContactProblem(mesh, np.full(mesh.ncells, case.plate, dtype=object),
-                             np.ones(mesh.ncells), case.mesh.element.value, supports=supports,
-                             loads=(DistributedLoad("bypass", unit),))
-    return problem, [PathStep((), (), (case.bypass,))], om
+                             np.ones(mesh.ncells), case.mesh.element.value,
+                             supports=discretize.supports(desc, sites, mesh),
+                             loads=discretize.loads(desc, sites, mesh))
+    return problem, discretize.load_path(desc, problem), om
 
 
 @dataclass(frozen=True, eq=False)

@@ -38,7 +38,6 @@ from typing import Callable
 import numpy as np
 from scipy.integrate import trapezoid
 
-from ..assembly import edge_load
 from ..validate import integer, real
 from ..case import (CaseData, Control, ElementFamily, LaminatePlate, Load, LoadSpec, Model, SolverOptions,
                     _check, _enum)
@@ -46,7 +45,11 @@ from ..contact import PairState
 from ..core import Timer, solve_paths, solve_problem
 from ..materials import Material, Plane
 from ..contact import PathStep
-from ..problem import Axis, ContactInterface, ContactProblem, DistributedLoad, Driver, Support
+from ..problem import Axis, ContactInterface, ContactProblem, Friction
+from .. import discretize
+from ..description import (Arc, Boundary, BoundarySupport, Channel, ChannelStep, Extent, Interface,
+                           Readout, Region, RigidCore, RigidDriver, SceneDescription, Segment, Site,
+                           SupportKind, Traction)
 from ..contact_edge import NO_END, farthest_end, zone_ends
 from ..recovery import polar_stress, stress_at
 from ..results import PlyReadout, Result, StepState, closed_pair_offset, pair_gaps
@@ -222,57 +225,94 @@ class _Layout:
     y_driver: int | None
 
 
+def describe(case: PinCase) -> SceneDescription:
+    """The solver-neutral description of ``case`` (:mod:`hybrid.description`): the plate with
+    its ``hole`` and the pin (``pin surface``: radius ``R - c`` about ``(c, 0)`` for a clearance
+    c >= 0; an interference pin at the hole's radius, its interference the interface's
+    clearance < 0), the pin's rigid ``pin core`` driven by ``pin_x`` (+ ``pin_y`` on the full
+    model), the ``bypass`` traction on the free edge, the interface ``pin``."""
+    R, W, e, L = case.radius, case.width, case.edge_distance, case.length
+    full = case.full_model
+    c = max(case.clearance, 0.0)
+    Rp, turn, y0 = R - c, (2.0 if full else 1.0) * math.pi, -0.5 * W if full else 0.0
+    sides = [Segment((-L, 0.5 * W), (e, 0.5 * W))] + ([Segment((-L, -0.5 * W), (e, -0.5 * W))]
+                                                      if full else [])
+    boundaries = [Boundary("hole", [Arc((0.0, 0.0), R, 0.0, turn)]),
+                  Boundary("pin surface", [Arc((c, 0.0), Rp, 0.0, turn)]),
+                  Boundary("reacted edge", [Segment((-L, y0), (-L, 0.5 * W))]),
+                  Boundary("free edge", [Segment((e, y0), (e, 0.5 * W))]),
+                  Boundary("plate sides", sides)]
+    supports = [BoundarySupport("reacted edge", SupportKind.FIXED
+                                if case.reacted_edge is ReactedEdge.CLAMPED else SupportKind.ROLLER_X)]
+    channels = [Channel("pin_x", Axis.X)]
+    if full:
+        if case.reacted_edge is ReactedEdge.ROLLERS:
+            supports.append(BoundarySupport(Site("reacted edge", (-L, 0.0)), SupportKind.ROLLER_Y))
+        channels.append(Channel("pin_y", Axis.Y))
+    else:
+        boundaries += [Boundary("plate symmetry", [Segment((-L, 0.0), (-R, 0.0)),
+                                                   Segment((R, 0.0), (e, 0.0))]),
+                       Boundary("pin symmetry", [Segment((c - Rp, 0.0), (c + Rp, 0.0))])]
+        supports += [BoundarySupport(name, SupportKind.ROLLER_Y)
+                     for name in ("plate symmetry", "pin symmetry", "pin core")]  # core on the axis
+    bypass = any(case.bypass_targets)
+    share = 2.0 * R * (1.0 if full else 0.5)
+    path = []
+    for st, sb in zip(case.history, case.bypass_targets):
+        scale = share if st.control is Control.FORCE else 1.0
+        targets = {"pin_x": st.normal * scale}
+        if full:
+            targets["pin_y"] = st.tangential * scale
+        if bypass:
+            targets["bypass"] = sb
+        path.append(ChannelStep(st.control, targets))
+    return SceneDescription(
+        "pin", Extent.FULL if full else Extent.HALF,
+        () if full else ("plate symmetry", "pin symmetry"),
+        (Region("pin", case.pin, ("pin surface",)),
+         Region("plate", case.plate, ("hole", "reacted edge", "free edge", "plate sides"))),
+        tuple(boundaries), tuple(supports),
+        (RigidDriver("pin", ["pin core"], channels),),
+        (Traction("bypass", "free edge", (1.0, 0.0)),) if bypass else (),
+        (Interface("pin", "pin surface", "hole", Friction.of(case.mu), case.clearance),),
+        tuple(path),
+        Readout(("hole", "tractions", "bearing_stress", "contact_arc", "pair_states", "channels"),
+                "hole-edge stresses and tractions divided by the bearing stress P / (2 R), P the "
+                "pin load of the whole joint; channels' forces those of the modelled part",
+                "tension positive; theta degrees counter-clockwise from the bearing direction +x"),
+        (RigidCore("pin core", "pin", (c, 0.0), case.core * Rp),))
+
+
+def _sites(pm: PinMesh) -> dict:
+    return {"hole": pm.pairs[:, 1], "pin surface": pm.pairs[:, 0], "reacted edge": pm.reacted_edge,
+            "free edge": pm.free_edge, "plate sides": pm.plate_sides,
+            "plate symmetry": pm.symmetry_plate, "pin symmetry": pm.symmetry_pin,
+            "pin core": pm.pin_core}
+
+
 def pin_problem(case: PinCase) -> tuple[ContactProblem, list[PathStep], _Layout]:
-    """The core's problem and load path for ``case``."""
+    """The core's problem and load path for ``case``, from its description (:func:`describe`)."""
+    desc = describe(case)
     # an interference pin is meshed at the hole's radius, concentric, its interference the
     # uniform linearised gap -delta (small-displacement theory, as for the clearance)
     pm = build_pin_mesh(case.radius, max(case.clearance, 0.0), case.width, case.edge_distance,
                         case.length, full=case.full_model, level=case.mesh.level, core=case.core)
-    gap = pm.gap if case.clearance >= 0 else np.full(len(pm.gap), case.clearance)
-    supports = [Support("reacted edge x", pm.reacted_edge, Axis.X)]
-    if case.reacted_edge is ReactedEdge.CLAMPED:
-        supports.append(Support("reacted edge y", pm.reacted_edge, Axis.Y))
-    if pm.full:
-        if case.reacted_edge is ReactedEdge.ROLLERS:
-            y = pm.mesh.nodes[pm.reacted_edge, 1]
-            supports.append(Support("reacted edge anchor y", pm.reacted_edge[[np.argmin(np.abs(y))]],
-                                    Axis.Y))
-        drivers = [Driver("pin x", pm.pin_core, Axis.X), Driver("pin y", pm.pin_core, Axis.Y)]
-    else:
-        supports += [Support("plate symmetry", pm.symmetry_plate, Axis.Y),
-                     Support("pin symmetry", pm.symmetry_pin, Axis.Y),
-                     Support("pin core y", pm.pin_core, Axis.Y)]   # rigid core, on the axis
-        drivers = [Driver("pin x", pm.pin_core, Axis.X)]
+    (itf,) = desc.interfaces
+    gap = pm.gap if itf.clearance >= 0 else np.full(len(pm.gap), itf.clearance)
     th = pm.theta
     radial = np.column_stack([np.cos(th), np.sin(th)])
     interface = ContactInterface(pairs=pm.pairs, normal=-radial,
                                  tangent=np.column_stack([-np.sin(th), np.cos(th)]),
-                                 s=case.radius * th, gap=gap, mu=case.mu,
+                                 s=case.radius * th, gap=gap, friction=itf.friction, name=itf.name,
                                  period=2 * np.pi * case.radius if pm.full else None)
     materials = np.array([case.pin, case.plate], dtype=object)[pm.body]
-    loads = (DistributedLoad("bypass", edge_load(pm.mesh, pm.free_edge, (1.0, 0.0))),) \
-        if any(case.bypass_targets) else ()
-    problem = ContactProblem(pm.mesh, materials, pm.body, case.mesh.element.value, interface,
-                             tuple(supports), tuple(drivers), loads)
+    sites, mesh = _sites(pm), pm.mesh
+    problem = ContactProblem(mesh, materials, pm.body, case.mesh.element.value, interface,
+                             discretize.supports(desc, sites, mesh),
+                             discretize.drivers(desc, sites, mesh),
+                             discretize.loads(desc, sites, mesh))
     layout = _Layout(pm, 0, 1 if pm.full else None)
-    return problem, _path(case, layout), layout
-
-
-def _path(case: PinCase, lay: _Layout, channel: bool | None = None) -> list[PathStep]:
-    """Force control: the driver carries the load of the modelled part, P = 2 R sigma_b on the
-    full model and half of it on the half model; the bypass channel (if any: ``channel``,
-    default if the case has bypass) its stress."""
-    share = 2.0 * case.radius * (1.0 if lay.pm.full else 0.5)
-    channel = any(case.bypass_targets) if channel is None else channel
-    bypass = case.bypass_targets if channel else None
-    out = []
-    for i, st in enumerate(case.history):
-        by_force = st.control is Control.FORCE
-        scale = share if by_force else 1.0
-        force = [by_force] + ([by_force] if lay.y_driver is not None else [])
-        target = [st.normal * scale] + ([st.tangential * scale] if lay.y_driver is not None else [])
-        out.append(PathStep(tuple(force), tuple(target), () if bypass is None else (bypass[i],)))
-    return out
+    return problem, discretize.load_path(desc, problem), layout
 
 
 @dataclass(frozen=True, eq=False)
@@ -498,10 +538,9 @@ def solve_pins(cases, *, events: bool = False) -> list[PinResult]:
         if c.with_(load=first.load, bypass=first.bypass) != first:
             raise ValueError(f"case {i} differs from case 0 in more than its load and bypass")
     timers = [Timer() for _ in cases]
-    channel = any(any(c.bypass_targets) for c in cases)
     problem, _, lay = pin_problem(next((c for c in cases if any(c.bypass_targets)), first))
     timers[0].lap("mesh")
-    paths = [_path(c, lay, channel) for c in cases]
+    paths = [discretize.load_path(describe(c), problem) for c in cases]
     sols = solve_paths(problem, paths, first.solver, timers, events=events)
     # read off one by one, each solution's path arrays released after its read-off
     return [_pin_result(c, problem, lay, sols.pop(0), t) for c, t in zip(cases, timers)]

@@ -21,14 +21,17 @@ from typing import Callable
 import numpy as np
 
 from ..validate import integer, real
-from ..assembly import edge_load
 from ..case import (CaseData, Control, ElementFamily, Load, LoadSpec, Model,
                     SolverOptions, _check, _enum)
 from ..contact import PairState, PathStep
 from ..core import Timer, solve_problem
 from ..materials import STEEL, Material
 from ..recovery import stress_at
-from ..problem import Axis, ContactInterface, ContactProblem, DistributedLoad, Driver, Monitor, Support
+from ..problem import Axis, ContactInterface, ContactProblem, Friction, Monitor
+from .. import discretize
+from ..description import (Boundary as DescribedBoundary, BoundarySupport, Channel, ChannelStep, Extent,
+                           Interface, Readout, Region, RigidDriver, SceneDescription, Segment, Site,
+                           SupportKind, Traction)
 from ..contact_edge import NO_END, farthest_end, zone_ends
 from ..results import Result, StepState, pair_gaps, segment_lengths
 from .punch_mesh import PunchMesh, build_punch_mesh
@@ -255,94 +258,122 @@ class _Layout:
     monitor_y: int | None
 
 
+def describe(case: PunchCase) -> SceneDescription:
+    """The solver-neutral description of ``case`` (:mod:`hybrid.description`): the punch
+    ``|x| <= w, 0 <= y <= punch_height`` on the block ``|x| <= block_width, -block_depth <= y
+    <= 0`` (x >= 0 on the half model), the platen channels ``platen_y`` (+ ``platen_x`` with a
+    tangential load) or the ``top_pressure`` (+ ``top_shear``) tractions with force-free
+    anchors, the interface ``contact`` (punch face on block face)."""
+    g, bc = case.geometry, case.boundary
+    w, H, B, D = g.half_width, g.punch_height, g.block_width, g.block_depth
+    full = case.full_model
+    x0, b0 = (-w, -B) if full else (0.0, 0.0)
+    sides = [Segment((B, -D), (B, 0.0))] + ([Segment((-B, 0.0), (-B, -D))] if full else [])
+    free = [Segment((w, 0.0), (B, 0.0))] + ([Segment((-B, 0.0), (-w, 0.0))] if full else [])
+    punch_sides = [Segment((w, 0.0), (w, H))] + ([Segment((-w, H), (-w, 0.0))] if full else [])
+    boundaries = [DescribedBoundary("punch top", [Segment((x0, H), (w, H))]),
+                  DescribedBoundary("punch face", [Segment((x0, 0.0), (w, 0.0))]),
+                  DescribedBoundary("punch side", punch_sides),
+                  DescribedBoundary("block face", [Segment((x0, 0.0), (w, 0.0))]),
+                  DescribedBoundary("block free surface", free),
+                  DescribedBoundary("block bottom", [Segment((b0, -D), (B, -D))]),
+                  DescribedBoundary("block side", sides)]
+    if not full:
+        boundaries.append(DescribedBoundary("symmetry line", [Segment((0.0, -D), (0.0, H))]))
+    supports = [BoundarySupport("block bottom", SupportKind.FIXED if bc.bottom is BlockBottom.CLAMPED
+                                else SupportKind.ROLLER_Y)]
+    if bc.far_side is FarSide.ROLLERS:
+        supports.append(BoundarySupport("block side", SupportKind.ROLLER_X))
+    if not full:
+        supports.append(BoundarySupport("symmetry line", SupportKind.ROLLER_X))
+    elif bc.bottom is BlockBottom.ROLLERS and bc.far_side is FarSide.FREE:
+        supports.append(BoundarySupport(Site("block bottom", (0.0, -D)), SupportKind.ROLLER_X))
+    anchor = Site("punch top", (0.0, H))
+    tangential = case.tangential
+    drivers, tractions = [], []
+    if bc.top is PunchTop.PLATEN:
+        drivers.append(RigidDriver("platen", ["punch top"], [Channel("platen_y", Axis.Y)] + (
+            [Channel("platen_x", Axis.X)] if tangential else [])))
+    else:
+        tractions.append(Traction("top_pressure", "punch top", (0.0, -1.0)))
+        if full:
+            drivers += [RigidDriver(f"punch anchor y {side}", [Site("punch top", (x, H))],
+                                    [Channel(f"punch_anchor_y_{side}", Axis.Y, Control.FORCE)])
+                        for side, x in (("left", -w), ("right", w))]
+        else:
+            drivers.append(RigidDriver("punch anchor y", [anchor],
+                                       [Channel("punch_anchor_y", Axis.Y, Control.FORCE)]))
+        if tangential:
+            tractions.append(Traction("top_shear", "punch top", (1.0, 0.0)))
+            drivers.append(RigidDriver("punch anchor x", [anchor],
+                                       [Channel("punch_anchor_x", Axis.X, Control.FORCE)]))
+    if full and not tangential:
+        supports.append(BoundarySupport(anchor, SupportKind.ROLLER_X))
+    width = case.face_width
+    path = []
+    for st in case.history:
+        scale = width if st.control is Control.FORCE else 1.0
+        if bc.top is PunchTop.PLATEN:
+            targets = {"platen_y": -st.normal * scale}
+            if tangential:
+                targets["platen_x"] = st.tangential * scale
+        else:
+            targets = {"top_pressure": st.normal}
+            if tangential:
+                targets["top_shear"] = st.tangential
+        path.append(ChannelStep(st.control, targets))
+    return SceneDescription(
+        "punch", Extent.FULL if full else Extent.HALF, () if full else ("symmetry line",),
+        (Region("punch", case.punch, ("punch top", "punch face", "punch side")),
+         Region("block", case.block, ("block face", "block free surface", "block bottom",
+                                      "block side"))),
+        tuple(boundaries), tuple(supports), tuple(drivers), tuple(tractions),
+        (Interface("contact", "punch face", "block face", Friction.of(case.mu)),), tuple(path),
+        Readout(("surface", "tractions", "sigma_av", "s", "P", "pair_states", "slide_fraction"),
+                PunchResult.DESCRIPTION["normalization"],
+                "tension positive; the punch presses in -y (F_y < 0 presses)"))
+
+
 def punch_problem(case: PunchCase) -> tuple[ContactProblem, list[PathStep], _Layout]:
-    """The core's problem and load path for ``case`` (supports, platen, interface, steps)."""
+    """The core's problem and load path for ``case`` (supports, platen, interface, steps), from
+    its description (:func:`describe`)."""
+    desc = describe(case)
     pm = build_punch_mesh(case)
     mesh = pm.mesh
-    X = mesh.nodes
-    bc = case.boundary
     top = pm.punch_top
-    top_sorted = top[np.argsort(X[top, 0])]
-    supports = [Support("block bottom y", pm.block_bottom, Axis.Y)]
-    if bc.bottom is BlockBottom.CLAMPED:
-        supports.append(Support("block bottom x", pm.block_bottom, Axis.X))
-    if bc.far_side is FarSide.ROLLERS:
-        supports.append(Support("block far side", pm.block_side, Axis.X))
-    if not pm.full:
-        supports.append(Support("symmetry line", pm.symmetry, Axis.X))
-    elif bc.bottom is BlockBottom.ROLLERS and bc.far_side is FarSide.FREE:
-        centre = pm.block_bottom[np.argmin(np.abs(X[pm.block_bottom, 0]))]
-        supports.append(Support("block anchor x", [centre], Axis.X))
-    drivers, loads, monitors = [], [], []
-    y_drv = x_drv = pressure = shear = mon_x = mon_y = None
-    tangential = case.tangential
-    if bc.top is PunchTop.PLATEN:
-        y_drv = len(drivers)
-        drivers.append(Driver("platen y", top, Axis.Y))
-        if tangential:
-            x_drv = len(drivers)
-            drivers.append(Driver("platen x", top, Axis.X))
-        elif pm.full:
-            supports.append(Support("punch anchor x", pm.anchor, Axis.X))
-    else:
-        pressure = 0
-        loads.append(DistributedLoad("top pressure", edge_load(mesh, top_sorted, (0.0, -1.0))))
-        if pm.full:
-            corners = top_sorted[[0, -1]]
-            drivers += [Driver("punch anchor y left", corners[:1], Axis.Y),
-                        Driver("punch anchor y right", corners[1:], Axis.Y)]
-        else:
-            drivers.append(Driver("punch anchor y", pm.symmetry[np.isin(pm.symmetry, top)], Axis.Y))
-        if tangential:
-            shear = 1
-            loads.append(DistributedLoad("top shear", edge_load(mesh, top_sorted, (1.0, 0.0))))
-            drivers.append(Driver("punch anchor x", pm.anchor, Axis.X))
-        elif pm.full:
-            supports.append(Support("punch anchor x", pm.anchor, Axis.X))
-        mon_y = len(monitors)
+    sites = {"punch top": top[np.argsort(mesh.nodes[top, 0])], "punch face": pm.pairs[:, 0],
+             "block face": pm.pairs[:, 1], "block bottom": pm.block_bottom,
+             "block side": pm.block_side, "symmetry line": pm.symmetry}
+    drivers = discretize.drivers(desc, sites, mesh)
+    loads = discretize.loads(desc, sites, mesh)
+    driven = {d.name: j for j, d in enumerate(drivers)}
+    loaded = {ld.name: j for j, ld in enumerate(loads)}
+    monitors = []
+    if "platen_y" not in driven:
         monitors.append(Monitor("top mean u_y", _mean_weights(mesh.ndofs, top, Axis.Y)))
-    if x_drv is None:
-        mon_x = len(monitors)
+    if "platen_x" not in driven:
         monitors.append(Monitor("top mean u_x", _mean_weights(mesh.ndofs, top, Axis.X)))
+    watched = {mo.name: j for j, mo in enumerate(monitors)}
     m = len(pm.pairs)
     x = pm.contact_x
+    (itf,) = desc.interfaces
     interface = ContactInterface(
         pairs=pm.pairs, normal=np.tile([0.0, 1.0], (m, 1)), tangent=np.tile([1.0, 0.0], (m, 1)),
-        s=x, gap=case.profile.gap(x, case.geometry.half_width), mu=case.mu)
+        s=x, gap=case.profile.gap(x, case.geometry.half_width), friction=itf.friction,
+        name=itf.name)
     materials = np.array([case.punch, case.block], dtype=object)[pm.body]
     problem = ContactProblem(mesh, materials, pm.body, case.mesh.element.value, interface,
-                             tuple(supports), tuple(drivers), tuple(loads), tuple(monitors))
-    layout = _Layout(pm, y_drv, x_drv, pressure, shear, mon_x, mon_y)
-    return problem, _path(case, problem, layout), layout
+                             discretize.supports(desc, sites, mesh), drivers, loads, tuple(monitors))
+    layout = _Layout(pm, driven.get("platen_y"), driven.get("platen_x"), loaded.get("top_pressure"),
+                     loaded.get("top_shear"), watched.get("top mean u_x"),
+                     watched.get("top mean u_y"))
+    return problem, discretize.load_path(desc, problem), layout
 
 
 def _mean_weights(ndofs: int, nodes: np.ndarray, axis: Axis) -> np.ndarray:
     w = np.zeros(ndofs)
     w[2 * nodes + axis] = 1.0 / len(nodes)
     return w
-
-
-def _path(case: PunchCase, problem: ContactProblem, lay: _Layout) -> list[PathStep]:
-    """The load steps in the problem's channels: drivers first, then the distributed loads."""
-    width = case.face_width
-    out = []
-    for st in case.history:
-        force = [True] * len(problem.drivers)       # anchors: force-free
-        target = [0.0] * len(problem.drivers)
-        loads = [0.0] * len(problem.loads)
-        by_force = st.control is Control.FORCE
-        if lay.y_driver is not None:
-            force[lay.y_driver] = by_force
-            target[lay.y_driver] = -st.normal * (width if by_force else 1.0)
-        if lay.x_driver is not None:
-            force[lay.x_driver] = by_force
-            target[lay.x_driver] = st.tangential * (width if by_force else 1.0)
-        if lay.pressure is not None:
-            loads[lay.pressure] = st.normal
-        if lay.shear is not None:
-            loads[lay.shear] = st.tangential
-        out.append(PathStep(tuple(force), tuple(target), tuple(loads)))
-    return out
 
 
 # --------------------------------------------------------------------------- results

@@ -37,7 +37,11 @@ from ..contact_edge import zone_ends
 from ..core import Timer, channels, solve_problem
 from ..materials import Material, Plane
 from ..meshing import HOLE_CELLS
-from ..problem import Axis, ContactInterface, ContactProblem, Driver, Friction, Support
+from ..problem import Axis, ContactInterface, ContactProblem, Friction
+from .. import discretize
+from ..description import (Arc, Boundary, BoundarySupport, Channel, ChannelStep, Extent, Interface,
+                           Readout, Region, RigidCore, RigidDriver, SceneDescription, Segment, Site,
+                           SupportKind)
 from ..recovery import polar_stress, stress_at
 from ..results import Result, StepState, pair_gaps
 from ..validate import integer, real
@@ -153,43 +157,86 @@ class TwoPinCase(CaseData):
         return tuple(ck - min(self.clearance) for ck in self.clearance)
 
 
+def describe(case: TwoPinCase) -> SceneDescription:
+    """The solver-neutral description of ``case`` (:mod:`hybrid.description`): the plate with
+    ``hole_1`` at the origin and ``hole_2`` at ``(pitch, 0)``, pin k's surface (radius
+    ``R - c_k`` about ``(x_k + min(c), 0)``) and rigid core, the link driving both cores
+    (``link_x``; ``link_y`` on the full model), the interfaces ``pin_1`` and ``pin_2``."""
+    R, p, c = case.radius, case.pitch, case.clearance
+    L, e, W = case.length, case.edge_distance, case.width
+    full = case.full_model
+    turn, y0, d = (2.0 if full else 1.0) * math.pi, -0.5 * W if full else 0.0, min(c)
+    boundaries = [Boundary("reacted edge", [Segment((-L, y0), (-L, 0.5 * W))]),
+                  Boundary("free edge", [Segment((p + e, y0), (p + e, 0.5 * W))])]
+    cores, interfaces = [], []
+    for k, name in enumerate(PINS):
+        xk, Rk = k * p, R - c[k]
+        boundaries += [Boundary(f"hole_{k + 1}", [Arc((xk, 0.0), R, 0.0, turn)]),
+                       Boundary(f"{name} surface", [Arc((xk + d, 0.0), Rk, 0.0, turn)])]
+        cores.append(RigidCore(f"{name} core", name, (xk + d, 0.0), case.core * Rk))
+        interfaces.append(Interface(name, f"{name} surface", f"hole_{k + 1}",
+                                    Friction.of(case.mu[k]), c[k]))
+    supports = [BoundarySupport("reacted edge", SupportKind.ROLLER_X)]
+    channels = [Channel("link_x", Axis.X)]
+    if full:
+        supports.append(BoundarySupport(Site("reacted edge", (-L, 0.0)), SupportKind.ROLLER_Y))
+        channels.append(Channel("link_y", Axis.Y))
+    else:
+        boundaries += [Boundary("plate symmetry", [Segment((-L, 0.0), (-R, 0.0)),
+                                                   Segment((R, 0.0), (p - R, 0.0)),
+                                                   Segment((p + R, 0.0), (p + e, 0.0))]),
+                       Boundary("pin symmetry", [Segment((xk + d - (R - ck), 0.0),
+                                                         (xk + d + R - ck, 0.0))
+                                                 for xk, ck in zip((0.0, p), c)])]
+        supports += [BoundarySupport(name, SupportKind.ROLLER_Y) for name in
+                     ("plate symmetry", "pin symmetry", *(core.name for core in cores))]
+    share = 4.0 * R * (1.0 if full else 0.5)    # link force of the modelled part / (P / 4R)
+    path = []
+    for st in case.history:
+        target = st.normal * (share if st.control is Control.FORCE else 1.0)
+        path.append(ChannelStep(st.control, {"link_x": target, **({"link_y": 0.0} if full else {})}))
+    return SceneDescription(
+        "two_pin", Extent.FULL if full else Extent.HALF,
+        () if full else ("plate symmetry", "pin symmetry"),
+        tuple(Region(name, case.pin, (f"{name} surface",)) for name in PINS)
+        + (Region("plate", case.plate, ("reacted edge", "free edge", "hole_1", "hole_2")),),
+        tuple(boundaries), tuple(supports),
+        (RigidDriver("link", [core.name for core in cores], channels),), (), tuple(interfaces),
+        tuple(path),
+        Readout(("pin_loads", "load_share", "holes", "channels", "mean_bearing_stress"),
+                TwoPinResult.DESCRIPTION["normalisation"],
+                "tension positive; theta degrees about each hole's centre from +x, "
+                "counter-clockwise"),
+        tuple(cores))
+
+
 def two_pin_problem(case: TwoPinCase) -> tuple[ContactProblem, list[PathStep], TwoPinMesh]:
-    """The core's problem and load path for ``case``: one interface per hole, the link a
-    driver on both pins' cores."""
+    """The core's problem and load path for ``case``, from its description (:func:`describe`):
+    one interface per hole, the link a driver on both pins' cores."""
+    desc = describe(case)
     R, c = case.radius, case.clearance
     tm = build_two_pin_mesh(R, c, (min(c),) * 2, case.pitch, case.width, case.edge_distance,
                             case.length, full=case.full_model, level=case.mesh.level,
                             core=case.core)
-    core = np.concatenate(tm.cores)
-    supports = [Support("reacted edge x", tm.reacted_edge, Axis.X)]
-    drivers = [Driver("link_x", core, Axis.X)]
-    if tm.full:
-        y = tm.mesh.nodes[tm.reacted_edge, 1]
-        supports.append(Support("reacted edge anchor y", tm.reacted_edge[[np.argmin(np.abs(y))]],
-                                Axis.Y))
-        drivers.append(Driver("link_y", core, Axis.Y))
-    else:
-        supports += [Support("plate symmetry", tm.symmetry_plate, Axis.Y),
-                     Support("pin symmetry", tm.symmetry_pins, Axis.Y),
-                     Support("pin cores y", core, Axis.Y)]   # the rigid link, on the axis
+    sites = {"reacted edge": tm.reacted_edge, "free edge": tm.free_edge,
+             "plate symmetry": tm.symmetry_plate, "pin symmetry": tm.symmetry_pins}
+    for k, name in enumerate(PINS):
+        sites.update({f"hole_{k + 1}": tm.pairs[k][:, 1], f"{name} surface": tm.pairs[k][:, 0],
+                      f"{name} core": tm.cores[k]})
     th = tm.theta
     radial = np.column_stack([np.cos(th), np.sin(th)])
     tangent = np.column_stack([-np.sin(th), np.cos(th)])
     interfaces = tuple(
         ContactInterface(pairs=tm.pairs[k], normal=-radial, tangent=tangent, s=R * th,
-                         gap=tm.gaps[k], friction=Friction.of(case.mu[k]), name=PINS[k],
+                         gap=tm.gaps[k], friction=itf.friction, name=itf.name,
                          period=2 * np.pi * R if tm.full else None)
-        for k in range(2))
+        for k, itf in enumerate(desc.interfaces))
     materials = np.array([case.pin, case.plate], dtype=object)[tm.body]
-    problem = ContactProblem(tm.mesh, materials, tm.body, case.mesh.element.value, interfaces,
-                             tuple(supports), tuple(drivers))
-    share = 4.0 * R * (1.0 if tm.full else 0.5)    # link force of the modelled part / (P / 4R)
-    path = []
-    for st in case.history:
-        by_force = st.control is Control.FORCE
-        target = st.normal * (share if by_force else 1.0)
-        path.append(PathStep((by_force,) * len(drivers), (target,) + (0.0,) * (len(drivers) - 1)))
-    return problem, path, tm
+    mesh = tm.mesh
+    problem = ContactProblem(mesh, materials, tm.body, case.mesh.element.value, interfaces,
+                             discretize.supports(desc, sites, mesh),
+                             discretize.drivers(desc, sites, mesh))
+    return problem, discretize.load_path(desc, problem), tm
 
 
 @dataclass(frozen=True, eq=False)
