@@ -9,11 +9,17 @@ a body's field not touched by that body's cells are pinned to zero; they are fou
 diagonal of an assembled body mass matrix (an assembled, ghost-updated indicator, so the
 decision is the same on every rank in parallel). A scene (:mod:`verification.scenes`)
 subclasses :class:`Model`: its mesh and tags, n, t, g0, driver and supports.
+
+What the case is comes from its solver-neutral description (:func:`hybrid.describe`,
+:mod:`hybrid.description`): :func:`boundary_markers` tags the facets on the described
+boundaries' curves, :meth:`Model.described_supports` turns the described supports into
+Dirichlet conditions, :meth:`Model.friction_coefficient` reads the interfaces' friction.
 """
 from __future__ import annotations
 
 import numpy as np
 import ufl
+import hybrid
 from mpi4py import MPI
 from dolfinx import fem
 from dolfinx import mesh as dmesh
@@ -21,7 +27,15 @@ from dolfinx import mesh as dmesh
 from . import _compat as C
 from .tags import BLOCK, INTERFACE, PUNCH, REACTED, SYMMETRY
 
-__all__ = ["Model", "nitsche_modulus", "split", "pressures"]
+__all__ = ["Model", "nitsche_modulus", "split", "pressures", "boundary_markers"]
+
+
+def boundary_markers(desc, tags: dict, tol: float) -> dict:
+    """Facet markers ``{tag: marker}`` of the described boundaries ``tags`` ``{tag: boundary
+    name}`` of the description ``desc`` (:class:`hybrid.description.SceneDescription`): a
+    point (dolfinx's (3, n) array) is on the boundary within ``tol`` (length) of its curves."""
+    return {tag: (lambda x, b=desc.boundary(name): b.distance(x[:2].T) <= tol)
+            for tag, name in tags.items()}
 
 
 def nitsche_modulus(D: np.ndarray, normals=((0.0, 1.0),)) -> float:
@@ -182,11 +196,41 @@ class Model:
         raise NotImplementedError(type(self).__name__)
 
     def friction_coefficient(self):
-        """The Coulomb coefficient on the interfaces as UFL (a Constant: the case's ``mu``, 0
-        where it is infinite, whose law needs none); a scene with several interfaces gives a
-        field restricted to the facets."""
-        mu = self.case.mu
+        """The Coulomb coefficient on the interfaces as UFL (a Constant: the described
+        interface's :attr:`hybrid.Friction.coefficient`, 0 where it is infinite, whose law
+        needs none); a scene with several interfaces gives a field restricted to the facets."""
+        (itf,) = hybrid.describe(self.case).interfaces
+        mu = itf.friction.coefficient
         return fem.Constant(self.msh, C.ScalarType(0.0 if np.isinf(mu) else mu))
+
+    def described_supports(self, desc, tags: dict) -> list:
+        """Zero Dirichlet conditions of the supports of ``desc`` (a
+        :class:`hybrid.description.SceneDescription`): on a boundary, the facets of its tag
+        (``tags`` ``{boundary name: facet tag}``); at a site's ``point``, the vertex there.
+        Each held component of the body whose region lists the boundary (PUNCH: the regions
+        of the interfaces' indenters, components 0-1; BLOCK 2-3), of both bodies for a line of
+        no region (a symmetry line through both)."""
+        indenters = {i.indenter for i in desc.interfaces}
+        punch = {b for r in desc.regions if indenters & set(r.boundaries) for b in r.boundaries}
+        block = {b for r in desc.regions if not indenters & set(r.boundaries) for b in r.boundaries}
+        zero = C.ScalarType(0.0)
+        tol = 1e-10 * float(np.abs(self.msh.geometry.x).max())
+        bcs = []
+        for s in desc.supports:
+            part = s.site.part
+            offsets = [0] * (part in punch) + [2] * (part in block) or [0, 2]
+            for axis in s.kind.axes:
+                for off in offsets:
+                    V = self.sub(off + int(axis))
+                    if s.site.point is None:
+                        dofs = fem.locate_dofs_topological(V, 1, self.facets[tags[part]])
+                    else:
+                        p = s.site.point
+                        v = dmesh.locate_entities(self.msh, 0, lambda x: np.hypot(
+                            x[0] - p[0], x[1] - p[1]) <= tol)
+                        dofs = fem.locate_dofs_topological(V, 0, v)
+                    bcs.append(fem.dirichletbc(zero, dofs, V))
+        return bcs
 
     def load_work(self, v):
         """The virtual work of the distributed load at the current ``traction`` on the test

@@ -19,6 +19,7 @@ from mpi4py import MPI
 from dolfinx import fem
 from dolfinx import mesh as dmesh
 
+import hybrid
 from hybrid import HoleEdge, HoleModel, OpenHoleCase
 from hybrid.output import options_key
 from hybrid.validate import integer
@@ -26,7 +27,7 @@ from hybrid.validate import integer
 from .. import _compat as C
 from .._logging import quiet_jit
 from ..forms import Variant, voigt_strain, voigt_stress
-from ..model import Model
+from ..model import Model, boundary_markers
 from ..nonlinear import Equations
 from ..readoff import facet_midpoint_stress, stress_field
 from ..support import check_supported
@@ -37,6 +38,9 @@ __all__ = ["OpenHoleModel", "solve_open_hole", "open_hole_options_key"]
 
 #: facet tags of the ends x = +-length / 2 and the quarter's symmetry lines x = 0, y = 0
 RIGHT, LEFT, SYMMETRY_X, SYMMETRY_Y = 1, 2, 3, 4
+#: the described boundaries (:func:`hybrid.describe`) these tags mark
+_TAGS = {"right edge": RIGHT, "left edge": LEFT, "symmetry x = 0": SYMMETRY_X,
+         "symmetry y = 0": SYMMETRY_Y}
 
 
 class OpenHoleModel(Model):
@@ -49,32 +53,28 @@ class OpenHoleModel(Model):
         t0 = time.perf_counter()
         grid = build_open_hole_grid(case.radius, case.width, case.length, self.full, level)
         self.grid = grid
-        a = 0.5 * case.length
         tol = 1e-10 * max(case.length, case.width)
-        markers = {RIGHT: lambda x: np.abs(x[0] - a) <= tol}
-        if self.full:
-            markers[LEFT] = lambda x: np.abs(x[0] + a) <= tol
-        else:
-            markers[SYMMETRY_X] = lambda x: np.abs(x[0]) <= tol
-            markers[SYMMETRY_Y] = lambda x: np.abs(x[1]) <= tol
-        self._mesh(grid.cells, grid.nodes, False, lambda x: np.full(x.shape[1], True), markers)
+        self.description = desc = hybrid.describe(case)
+        self.boundary_tags = {name: tag for name, tag in _TAGS.items()
+                              if name in {b.name for b in desc.boundaries}}
+        self._mesh(grid.cells, grid.nodes, False, lambda x: np.full(x.shape[1], True),
+                   boundary_markers(desc, {t: n for n, t in self.boundary_tags.items()}, tol))
         self.t_mesh = time.perf_counter() - t0
         msh = self.msh
         self.degree = degree
         self.V = C.vector_space(msh, degree, 2)
         zero = C.ScalarType(0.0)
         V = self.V
-        if self.full:
-            def at(x0):
-                return dmesh.locate_entities(msh, 0, lambda x: (np.abs(x[0] - x0) <= tol)
-                                             & (np.abs(x[1]) <= tol))
-            held = ((at(-a), 0), (at(-a), 1), (at(a), 1))
-            self.bcs = [fem.dirichletbc(zero, fem.locate_dofs_topological(V.sub(c), 0, v), V.sub(c))
-                        for v, c in held]
-        else:
-            self.bcs = [fem.dirichletbc(zero, fem.locate_dofs_topological(V.sub(c), 1,
-                                                                          self.facets[tag]), V.sub(c))
-                        for tag, c in ((SYMMETRY_X, 0), (SYMMETRY_Y, 1))]
+        self.bcs = []
+        for s in desc.supports:            # the plate is one body: u = (u_x, u_y)
+            if s.site.point is None:
+                dim, entities = 1, self.facets[self.boundary_tags[s.site.part]]
+            else:
+                p = s.site.point
+                dim, entities = 0, dmesh.locate_entities(
+                    msh, 0, lambda x: (np.abs(x[0] - p[0]) <= tol) & (np.abs(x[1] - p[1]) <= tol))
+            self.bcs += [fem.dirichletbc(zero, fem.locate_dofs_topological(V.sub(c), dim, entities),
+                                         V.sub(c)) for c in map(int, s.kind.axes)]
         self.D = fem.Constant(msh, np.asarray(case.plate.stiffness, dtype=C.ScalarType))
 
     def count_dofs(self) -> int:
@@ -106,10 +106,14 @@ def _solve(case: OpenHoleCase, degree: int, level: int, comm) -> OpenHoleVerific
     V = model.V
     u, v = fem.Function(V, name="displacement"), ufl.TestFunction(V)
     ds = ufl.Measure("ds", domain=model.msh, subdomain_data=model.facet_tags)
-    s = C.ScalarType(case.bypass)
-    work = s * v[0] * ds(RIGHT)
-    if model.full:
-        work = work - s * v[0] * ds(LEFT)
+    # the described tractions: the bypass channel's amplitude along each edge's direction
+    (step,) = model.description.path
+    work = 0
+    for t in model.description.tractions:
+        for c, d in enumerate(t.direction):
+            if d:
+                work = work + C.ScalarType(step.target(t.channel) * d) * v[c] \
+                    * ds(model.boundary_tags[t.boundary])
     F = ufl.inner(voigt_stress(u, model.D), voigt_strain(v)) * ufl.dx - work
     eq = Equations(comm, Variant(fem.form(F), fem.form(ufl.derivative(F, u)), None, None),
                    model.bcs, {})

@@ -18,8 +18,8 @@ import ufl
 from mpi4py import MPI
 from petsc4py import PETSc
 from dolfinx import fem
-from dolfinx import mesh as dmesh
 
+import hybrid
 from hybrid import Control, Load, PairState, ProfileKind, PunchCase, SurfaceDistribution
 from hybrid.output import options_key
 from hybrid.validate import real
@@ -28,7 +28,7 @@ from .. import _compat as C
 from .._logging import quiet_jit
 from ..errors import UnsupportedCase
 from ..forms import Law, NitscheForms, contact_law
-from ..model import Model
+from ..model import Model, boundary_markers
 from ..nonlinear import PathSolver
 from ..options import NitscheOptions, split_changes
 from ..readoff import stress_field
@@ -64,21 +64,12 @@ class PunchModel(Model):
                           full=self.full)
         self.grid = grid
         tol = 1e-10 * max(g.block_width, g.block_depth, g.punch_height)
-        w, Hp, L, D = g.half_width, g.punch_height, g.block_width, g.block_depth
-        markers = {
-            INTERFACE: lambda x: (np.abs(x[1]) <= tol) & (np.abs(x[0]) <= w + tol),
-            TOP: lambda x: np.abs(x[1] - Hp) <= tol,
-            BOTTOM: lambda x: np.abs(x[1] + D) <= tol,
-            FAR_SIDE: lambda x: np.abs(np.abs(x[0]) - L) <= tol,
-            BLOCK_FREE: lambda x: (np.abs(x[1]) <= tol) & (np.abs(x[0]) >= w - tol),
-            PUNCH_SIDE: lambda x: (np.abs(np.abs(x[0]) - w) <= tol) & (x[1] >= -tol),
-        }
-        if not self.full:
-            markers[SYMMETRY] = lambda x: np.abs(x[0]) <= tol
+        self.description = desc = hybrid.describe(case)
+        self.boundary_tags = {name: tag for tag, name in _TAGS.items()
+                              if tag != SYMMETRY or not self.full}
+        markers = boundary_markers(desc, {t: n for n, t in self.boundary_tags.items()}, tol)
         self._mesh(grid.cells, grid.nodes, grid.quad, lambda x: x[1] <= tol, markers)
         msh = self.msh
-        self.anchor_vertices = dmesh.locate_entities(
-            msh, 0, lambda x: (np.abs(x[0]) <= tol) & (np.abs(x[1] - Hp) <= tol))
         if case.tangential:
             self.top_x = fem.Constant(msh, C.ScalarType(0.0))
         self.t_mesh = time.perf_counter() - t0
@@ -103,27 +94,24 @@ class PunchModel(Model):
         return self._facet_dofs(TOP, 0)
 
     def _supports(self, top_value) -> list:
-        """Dirichlet conditions: pinned unused dofs, symmetry line (half model) or the punch
-        top's anchor node (full model; the driven platen ``u_x = top_x`` instead where it is
-        driven), clamped bottom, rollers, platen ``u_y = top_value``."""
+        """Dirichlet conditions: pinned unused dofs, the driven platen ``u_x = top_x`` where it
+        is driven, the described supports (:meth:`Model.described_supports`: the block's
+        bottom and far sides, the symmetry line of the half model or the punch top's anchor
+        node of the full one), platen ``u_y = top_value``."""
         zero = C.ScalarType(0.0)
         bcs = [fem.dirichletbc(zero, self.unused[c], self.sub(c)) for c in range(self.components)]
         if self.top_x is not None:
             bcs.append(fem.dirichletbc(self.top_x, self.top_x_dofs, self.sub(0)))
-        elif self.full:
-            anchor = fem.locate_dofs_topological(self.sub(0), 0, self.anchor_vertices)
-            bcs.append(fem.dirichletbc(zero, anchor, self.sub(0)))
-        else:
-            bcs.append(fem.dirichletbc(zero, self._facet_dofs(SYMMETRY, 0), self.sub(0)))
-            bcs.append(fem.dirichletbc(zero, self._facet_dofs(SYMMETRY, 2), self.sub(2)))
-        bcs.append(fem.dirichletbc(zero, self._facet_dofs(FAR_SIDE, 2), self.sub(2)))
-        bcs.append(fem.dirichletbc(zero, self._facet_dofs(BOTTOM, 2), self.sub(2)))
-        bcs.append(fem.dirichletbc(zero, self._facet_dofs(BOTTOM, 3), self.sub(3)))
+        bcs += self.described_supports(self.description, self.boundary_tags)
         bcs.append(fem.dirichletbc(top_value, self.top_dofs, self.sub(1)))
         return bcs
 
 
 _MESH_FIELDS = tuple(f.name for f in fields(MeshParams))
+#: the facet tags of the described boundaries (:func:`hybrid.describe`; SYMMETRY on the half
+#: model only)
+_TAGS = {INTERFACE: "block face", TOP: "punch top", BOTTOM: "block bottom", FAR_SIDE: "block side",
+         BLOCK_FREE: "block free surface", PUNCH_SIDE: "punch side", SYMMETRY: "symmetry line"}
 
 
 def resolve_options(options: NitscheOptions | dict | None, mesh: MeshParams | dict | None,
@@ -193,7 +181,9 @@ def punch_options_key(opts: NitscheOptions, params: MeshParams, delta: float | N
 
 def _solve(case: PunchCase, opts: NitscheOptions, params: MeshParams, delta, comm):
     t_start = time.perf_counter()
-    law = contact_law(case.mu, case.profile.kind is ProfileKind.FLAT and not opts.stick)
+    (itf,) = hybrid.describe(case).interfaces
+    law = contact_law(itf.friction.coefficient,
+                      case.profile.kind is ProfileKind.FLAT and not opts.stick)
     first, *later = case.history
     bordered = any(st.control is Control.FORCE for st in case.history)
     model = PunchModel(case, params, opts.degree, comm, mixed=opts.mixed)

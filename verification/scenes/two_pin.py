@@ -39,7 +39,9 @@ from mpi4py import MPI
 from dolfinx import fem
 from dolfinx import mesh as dmesh
 
+import hybrid
 from hybrid import Control, TwoPinCase
+from hybrid.description import SupportKind
 from hybrid.output import options_key
 from hybrid.validate import integer
 
@@ -47,7 +49,7 @@ from .. import _compat as C
 from .._logging import quiet_jit
 from ..errors import UnsupportedCase
 from ..forms import NitscheForms, contact_law
-from ..model import Model
+from ..model import Model, boundary_markers
 from ..nonlinear import PathSolver
 from ..options import NitscheOptions
 from ..readoff import facet_midpoint_stress, facet_zones, stress_field
@@ -85,9 +87,6 @@ class TwoPinModel(Model):
         def about(k, x):
             return x[0] - grid.centres[k, 0], x[1]
 
-        def on_hole(k):
-            return lambda x: np.abs(np.hypot(*about(k, x)) - R) <= tol
-
         def in_core(x):
             return np.any([(np.abs(about(k, x)[0]) <= a) & (np.abs(x[1]) <= a) for k in (0, 1)],
                           axis=0)
@@ -95,10 +94,13 @@ class TwoPinModel(Model):
         def in_plate(x):
             return np.all([np.hypot(*about(k, x)) >= R - tol for k in (0, 1)], axis=0)
 
-        markers = {INTERFACE: on_hole(0), INTERFACE_2: on_hole(1),
-                   SYMMETRY: lambda x: np.abs(x[1]) <= tol,
-                   REACTED: lambda x: np.abs(x[0] - x0) <= tol,
-                   FREE: lambda x: np.abs(x[0] - x1) <= tol}
+        # the described boundaries; the pins fill their holes here (their clearances are the
+        # gap g0), so the symmetry line is all of y = 0
+        self.description = desc = hybrid.describe(case)
+        self.boundary_tags = {"hole_1": INTERFACE, "hole_2": INTERFACE_2, "reacted edge": REACTED,
+                              "free edge": FREE}
+        markers = boundary_markers(desc, {t: n for n, t in self.boundary_tags.items()}, tol)
+        markers[SYMMETRY] = lambda x: np.abs(x[1]) <= tol
         self._mesh(grid.cells, grid.nodes, False, in_plate, markers)
         msh = self.msh
         self.core_cells = dmesh.locate_entities(msh, 2, in_core)
@@ -118,7 +120,8 @@ class TwoPinModel(Model):
         Q0 = C.scalar_space(msh, "DG", 0)
         self._mu = fem.Function(Q0, name="friction")
         mid = xy.mean(axis=1)[:, 0]
-        mu1, mu2 = (0.0 if math.isinf(m) else m for m in case.mu)
+        mu1, mu2 = (0.0 if math.isinf(m) else m
+                    for m in (itf.friction.coefficient for itf in desc.interfaces))
         self._mu.x.array[C.dofmap_array(Q0)[:, 0]] = np.where(mid > 0.5 * p, mu2, mu1)
         self._mu.x.scatter_forward()
 
@@ -140,7 +143,8 @@ class TwoPinModel(Model):
         return self._core_dofs(0)
 
     def _supports(self, top_value) -> list:
-        return self._rigid_core_supports(top_value, clamped=False)
+        (reacted,) = [s for s in self.description.supports if s.site.part == "reacted edge"]
+        return self._rigid_core_supports(top_value, clamped=reacted.kind is SupportKind.FIXED)
 
 
 def solve_two_pin(case: TwoPinCase, options: NitscheOptions | dict | None = None, *,
@@ -175,7 +179,7 @@ def two_pin_options_key(opts: NitscheOptions, level: int) -> str:
 
 def _solve(case: TwoPinCase, opts: NitscheOptions, level: int, comm) -> TwoPinVerificationResult:
     t_start = time.perf_counter()
-    law = contact_law(max(case.mu), False)
+    law = contact_law(max(i.friction.coefficient for i in hybrid.describe(case).interfaces), False)
     load = case.history[0]             # one Load (support.py)
     force_control = load.control is Control.FORCE
     model = TwoPinModel(case, level, opts.degree, comm)
@@ -247,7 +251,8 @@ def _result(model: TwoPinModel, forms: NitscheForms, path: PathSolver, opts: Nit
                "quadrature_degree": opts.interface_quadrature_degree,
                "dolfinx": ".".join(map(str, C.DOLFINX_VERSION))}
     res = TwoPinVerificationResult(
-        case=case, channels={"link_x": {"u": float(model.top.value), "F": link_force}},
+        case=case, channels={model.description.channel_names[0]: {"u": float(model.top.value),
+                                                                  "F": link_force}},
         pin_loads=loads, load_share=(loads[0] / P, loads[1] / P),
         bearing_stress=(loads[0] / (2 * R), loads[1] / (2 * R)), mean_bearing_stress=mean,
         holes=tuple(holes), stats=stats, options=options, _stress_at=stress_at)
