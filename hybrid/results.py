@@ -58,6 +58,14 @@ def write_json(path, data) -> None:
     write_atomic(path, json.dumps(jsonable(data), indent=1, allow_nan=False))
 
 
+def channel_data(channels: dict) -> dict:
+    """Plain data of a result's load channels by name: ``{"u", "F"}`` of a driver's
+    (:class:`hybrid.core.DriverChannel`, at the end of the path), ``{"p"}`` of a distributed
+    load's (:class:`hybrid.core.LoadChannel`)."""
+    return {n: {"u": ch.u, "F": ch.F} if hasattr(ch, "F") else {"p": ch.p}
+            for n, ch in channels.items()}
+
+
 def segment_lengths(s: np.ndarray, states: np.ndarray) -> tuple[float, float]:
     """Slide and stick lengths along the interface coordinate ``s``: a segment between two
     pairs slides if either end slides, sticks if neither slides and at least one end sticks."""

@@ -27,7 +27,7 @@ from scipy.integrate import trapezoid
 
 from ..case import CaseData, ElementFamily, LaminatePlate, SolverOptions, _check, _enum
 from ..contact import PathStep
-from ..core import Timer, solve_problem
+from ..core import Timer, channels, solve_problem
 from ..materials import Material
 from ..problem import ContactProblem
 from .. import discretize
@@ -35,13 +35,13 @@ from ..case import Control
 from ..description import (Arc, Boundary, BoundarySupport, ChannelStep, Extent, Readout, Region,
                            SceneDescription, Segment, Site, SupportKind, Traction)
 from ..recovery import polar_stress, stress_at
-from ..results import PlyReadout, Result, StepState
+from ..results import PlyReadout, Result, StepState, channel_data
 from ..strength import Laminate
 from ..validate import integer, real
 from .open_hole_mesh import OpenHoleMesh, build_open_hole_mesh, estimated_dofs
 
 __all__ = ["HoleModel", "OpenHoleMeshSpec", "OpenHoleCase", "HoleEdge", "OpenHoleResult",
-           "open_hole_problem", "solve_open_hole"]
+           "open_hole_problem", "solve_open_hole", "describe", "mesh_sites"]
 
 
 class HoleModel(str, Enum):
@@ -161,15 +161,21 @@ def describe(case: OpenHoleCase) -> SceneDescription:
                 "tension positive; theta degrees counter-clockwise from the load axis +x"))
 
 
+def mesh_sites(case: OpenHoleCase) -> tuple[OpenHoleMesh, dict]:
+    """The open-hole mesh of ``case`` and its nodes on the described boundaries, by name
+    (:mod:`hybrid.discretize`)."""
+    om = build_open_hole_mesh(case.radius, case.width, case.length, full=case.full_model,
+                              level=case.mesh.level)
+    return om, {"hole": om.hole, "right edge": om.right, "left edge": om.left,
+                "symmetry x = 0": om.symmetry_x, "symmetry y = 0": om.symmetry_y}
+
+
 def open_hole_problem(case: OpenHoleCase) -> tuple[ContactProblem, list[PathStep], OpenHoleMesh]:
     """The core's (linear) problem, its one-step load path and the mesh for ``case``, from its
     description (:func:`describe`)."""
     desc = describe(case)
-    om = build_open_hole_mesh(case.radius, case.width, case.length, full=case.full_model,
-                              level=case.mesh.level)
+    om, sites = mesh_sites(case)
     mesh = om.mesh
-    sites = {"hole": om.hole, "right edge": om.right, "left edge": om.left,
-             "symmetry x = 0": om.symmetry_x, "symmetry y = 0": om.symmetry_y}
     problem = ContactProblem(mesh, np.full(mesh.ncells, case.plate, dtype=object),
                              np.ones(mesh.ncells), case.mesh.element.value,
                              supports=discretize.supports(desc, sites, mesh),
@@ -204,6 +210,7 @@ class OpenHoleResult(Result, PlyReadout):
       R <= |y| <= W / 2 against its nominal ``W / (W - 2 R)`` (equilibrium of the recovered
       stresses) and its peak.
     * ``steps`` (one, no pairs), ``load_path`` (2, 1): the bypass amplitude.
+    * ``channels``: ``{"bypass": LoadChannel}`` (:func:`describe`; ``.p`` the bypass stress).
     """
 
     open_hole_mesh: OpenHoleMesh
@@ -213,6 +220,7 @@ class OpenHoleResult(Result, PlyReadout):
     kt_theta: float
     kt_net: float
     net_section: dict
+    channels: dict
 
     DESCRIPTION = {**Result.DESCRIPTION,
                    "normalisation": "hole-edge stresses, kt and net_section divided by the bypass "
@@ -229,7 +237,7 @@ class OpenHoleResult(Result, PlyReadout):
     def to_dict(self) -> dict:
         return {**super().to_dict(), "bypass": self.bypass, "hole": self.hole.to_dict(),
                 "kt": self.kt, "kt_theta": self.kt_theta, "kt_net": self.kt_net,
-                "net_section": self.net_section}
+                "net_section": self.net_section, "channels": channel_data(self.channels)}
 
 
 def solve_open_hole(case: OpenHoleCase) -> OpenHoleResult:
@@ -256,4 +264,5 @@ def solve_open_hole(case: OpenHoleCase) -> OpenHoleResult:
                           path_step=np.array([0, 0]),
                           stats=Result.finish_stats(ps.stats, timer.times), open_hole_mesh=om,
                           bypass=s, hole=hole, kt=float(stt[i]), kt_theta=float(theta[i]),
-                          kt_net=float(stt[i] * (W - 2 * R) / W), net_section=net_section)
+                          kt_net=float(stt[i] * (W - 2 * R) / W), net_section=net_section,
+                          channels=channels(problem, ps.solution))

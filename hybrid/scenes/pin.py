@@ -42,7 +42,7 @@ from ..validate import integer, real
 from ..case import (CaseData, Control, ElementFamily, LaminatePlate, Load, LoadSpec, Model, SolverOptions,
                     _check, _enum)
 from ..contact import PairState
-from ..core import Timer, solve_paths, solve_problem
+from ..core import Timer, channels, solve_paths, solve_problem
 from ..materials import Material, Plane
 from ..contact import PathStep
 from ..problem import Axis, ContactInterface, ContactProblem, Friction
@@ -52,12 +52,12 @@ from ..description import (Arc, Boundary, BoundarySupport, Channel, ChannelStep,
                            SupportKind, Traction)
 from ..contact_edge import NO_END, farthest_end, zone_ends
 from ..recovery import polar_stress, stress_at
-from ..results import PlyReadout, Result, StepState, closed_pair_offset, pair_gaps
+from ..results import PlyReadout, Result, StepState, channel_data, closed_pair_offset, pair_gaps
 from ..strength import Laminate
 from .pin_mesh import PinMesh, build_pin_mesh
 
 __all__ = ["GAP_ERROR_LIMIT", "PinMeshSpec", "ReactedEdge", "PinCase", "HoleDistribution", "PinStep",
-           "PinResult", "solve_pin", "solve_pins", "pin_problem", "steel"]
+           "PinResult", "solve_pin", "solve_pins", "pin_problem", "steel", "describe", "mesh_sites"]
 
 
 #: The largest error bound of the linearised gap, as a fraction of the clearance, within the
@@ -283,20 +283,23 @@ def describe(case: PinCase) -> SceneDescription:
         (RigidCore("pin core", "pin", (c, 0.0), case.core * Rp),))
 
 
-def _sites(pm: PinMesh) -> dict:
-    return {"hole": pm.pairs[:, 1], "pin surface": pm.pairs[:, 0], "reacted edge": pm.reacted_edge,
-            "free edge": pm.free_edge, "plate sides": pm.plate_sides,
-            "plate symmetry": pm.symmetry_plate, "pin symmetry": pm.symmetry_pin,
-            "pin core": pm.pin_core}
+def mesh_sites(case: PinCase) -> tuple[PinMesh, dict]:
+    """The pin mesh of ``case`` and its nodes on the described boundaries and core, by name
+    (:mod:`hybrid.discretize`)."""
+    # an interference pin is meshed at the hole's radius, concentric, its interference the
+    # uniform linearised gap -delta (small-displacement theory, as for the clearance)
+    pm = build_pin_mesh(case.radius, max(case.clearance, 0.0), case.width, case.edge_distance,
+                        case.length, full=case.full_model, level=case.mesh.level, core=case.core)
+    return pm, {"hole": pm.pairs[:, 1], "pin surface": pm.pairs[:, 0],
+                "reacted edge": pm.reacted_edge, "free edge": pm.free_edge,
+                "plate sides": pm.plate_sides, "plate symmetry": pm.symmetry_plate,
+                "pin symmetry": pm.symmetry_pin, "pin core": pm.pin_core}
 
 
 def pin_problem(case: PinCase) -> tuple[ContactProblem, list[PathStep], _Layout]:
     """The core's problem and load path for ``case``, from its description (:func:`describe`)."""
     desc = describe(case)
-    # an interference pin is meshed at the hole's radius, concentric, its interference the
-    # uniform linearised gap -delta (small-displacement theory, as for the clearance)
-    pm = build_pin_mesh(case.radius, max(case.clearance, 0.0), case.width, case.edge_distance,
-                        case.length, full=case.full_model, level=case.mesh.level, core=case.core)
+    pm, sites = mesh_sites(case)
     (itf,) = desc.interfaces
     gap = pm.gap if itf.clearance >= 0 else np.full(len(pm.gap), itf.clearance)
     th = pm.theta
@@ -306,7 +309,7 @@ def pin_problem(case: PinCase) -> tuple[ContactProblem, list[PathStep], _Layout]
                                  s=case.radius * th, gap=gap, friction=itf.friction, name=itf.name,
                                  period=2 * np.pi * case.radius if pm.full else None)
     materials = np.array([case.pin, case.plate], dtype=object)[pm.body]
-    sites, mesh = _sites(pm), pm.mesh
+    mesh = pm.mesh
     problem = ContactProblem(mesh, materials, pm.body, case.mesh.element.value, interface,
                              discretize.supports(desc, sites, mesh),
                              discretize.drivers(desc, sites, mesh),
@@ -440,6 +443,10 @@ class PinResult(Result, PlyReadout):
       (:func:`hybrid.strength.failure_load` reads the failure off it); ``event_bypass``
       the bypass stress at the same rows.
     * ``steps`` (:class:`PinStep`), ``load_path`` (n, 4): pin core u_x, u_y, F_x, F_y.
+    * ``channels``: the load channels by name (:func:`describe`: ``pin_x``, on the full model
+      ``pin_y``, with bypass ``bypass``): :class:`hybrid.core.DriverChannel` ``.u`` / ``.F``
+      (the pin core's displacement, length, and the force on it of the modelled part),
+      :class:`hybrid.core.LoadChannel` ``.p`` (the bypass stress), with their paths.
     """
 
     pin_mesh: PinMesh
@@ -458,6 +465,7 @@ class PinResult(Result, PlyReadout):
     max_tangential_offset: float
     offset_over_radius: float
     gap_error: float
+    channels: dict
     fit_pressure: float | None = None
     separation_bearing_stress: float | None = None
     bypass_stress: float = 0.0
@@ -488,7 +496,8 @@ class PinResult(Result, PlyReadout):
                 "offset_over_radius": self.offset_over_radius, "gap_error": self.gap_error,
                 "fit_pressure": self.fit_pressure,
                 "separation_bearing_stress": self.separation_bearing_stress,
-                "bypass_stress": self.bypass_stress, "bypass_bearing_ratio": self.bypass_bearing_ratio}
+                "bypass_stress": self.bypass_stress, "bypass_bearing_ratio": self.bypass_bearing_ratio,
+                "channels": channel_data(self.channels)}
 
 
 def _interference(ps, share: float) -> dict:
@@ -628,6 +637,7 @@ def _pin_result(case: PinCase, problem, lay: _Layout, ps, timer: Timer) -> PinRe
     event_bypass = None if event_u is None else np.array(
         [0.0] + [float(r[2][0]) if len(r[2]) else 0.0 for r in sol.path])
     interference = _interference(ps, share)
+    chans = channels(problem, sol)
     del ps, sol       # release the contact path's per-increment arrays inside the timed phase
     timer.lap("read-off")
     return PinResult(problem=problem, assembly=assembly, u=u, steps=tuple(steps),
@@ -640,6 +650,6 @@ def _pin_result(case: PinCase, problem, lay: _Layout, ps, timer: Timer) -> PinRe
                      pair_states=pair_states,
                      arcs=arcs, net_section=net_section, shear_out=shear_out,
                      max_tangential_offset=offset, offset_over_radius=s_max / R,
-                     gap_error=gap_error, bypass_stress=bypass,
+                     gap_error=gap_error, channels=chans, bypass_stress=bypass,
                      bypass_bearing_ratio=bypass / bearing if bearing > 0.0 else None,
                      event_u=event_u, event_bypass=event_bypass, **interference)

@@ -24,7 +24,7 @@ from ..validate import integer, real
 from ..case import (CaseData, Control, ElementFamily, Load, LoadSpec, Model,
                     SolverOptions, _check, _enum)
 from ..contact import PairState, PathStep
-from ..core import Timer, solve_problem
+from ..core import Timer, channels, solve_problem
 from ..materials import STEEL, Material
 from ..recovery import stress_at
 from ..problem import Axis, ContactInterface, ContactProblem, Friction, Monitor
@@ -33,12 +33,12 @@ from ..description import (Boundary as DescribedBoundary, BoundarySupport, Chann
                            Interface, Readout, Region, RigidDriver, SceneDescription, Segment, Site,
                            SupportKind, Traction)
 from ..contact_edge import NO_END, farthest_end, zone_ends
-from ..results import Result, StepState, pair_gaps, segment_lengths
+from ..results import Result, StepState, channel_data, pair_gaps, segment_lengths
 from .punch_mesh import PunchMesh, build_punch_mesh
 
 __all__ = ["ProfileKind", "Profile", "Geometry", "MeshSpec", "BlockBottom", "FarSide", "PunchTop",
            "Boundary", "PunchCase", "SurfaceDistribution", "PunchStep", "PunchResult",
-           "solve_punch", "punch_problem"]
+           "solve_punch", "punch_problem", "describe", "mesh_sites"]
 
 
 class ProfileKind(str, Enum):
@@ -334,16 +334,22 @@ def describe(case: PunchCase) -> SceneDescription:
                 "tension positive; the punch presses in -y (F_y < 0 presses)"))
 
 
+def mesh_sites(case: PunchCase) -> tuple[PunchMesh, dict]:
+    """The punch mesh of ``case`` and its nodes on the described boundaries, by name
+    (:mod:`hybrid.discretize`)."""
+    pm = build_punch_mesh(case)
+    top = pm.punch_top
+    return pm, {"punch top": top[np.argsort(pm.mesh.nodes[top, 0])], "punch face": pm.pairs[:, 0],
+                "block face": pm.pairs[:, 1], "block bottom": pm.block_bottom,
+                "block side": pm.block_side, "symmetry line": pm.symmetry}
+
+
 def punch_problem(case: PunchCase) -> tuple[ContactProblem, list[PathStep], _Layout]:
     """The core's problem and load path for ``case`` (supports, platen, interface, steps), from
     its description (:func:`describe`)."""
     desc = describe(case)
-    pm = build_punch_mesh(case)
-    mesh = pm.mesh
-    top = pm.punch_top
-    sites = {"punch top": top[np.argsort(mesh.nodes[top, 0])], "punch face": pm.pairs[:, 0],
-             "block face": pm.pairs[:, 1], "block bottom": pm.block_bottom,
-             "block side": pm.block_side, "symmetry line": pm.symmetry}
+    pm, sites = mesh_sites(case)
+    mesh, top = pm.mesh, pm.punch_top
     drivers = discretize.drivers(desc, sites, mesh)
     loads = discretize.loads(desc, sites, mesh)
     driven = {d.name: j for j, d in enumerate(drivers)}
@@ -462,6 +468,10 @@ class PunchResult(Result):
       Cattaneo-Mindlin stick-zone end); NaN where no sticking pair neighbours a slipping one.
     * ``steps``: one :class:`PunchStep` per load step; ``load_path`` (n, 4): platen u_x, u_y,
       F_x, F_y at the start and after every increment (see :class:`PunchStep` for signs).
+    * ``channels``: the load channels by name (:func:`describe`: ``platen_y``, ``platen_x``;
+      ``top_pressure``, ``top_shear`` and the force-free anchors of a pressure-loaded top);
+      :class:`hybrid.core.DriverChannel` ``.u`` / ``.F`` (length, force on the modelled part
+      along the channel's axis), :class:`hybrid.core.LoadChannel` ``.p`` (stress), with paths.
     * ``stats``: sizes, increments, iterations, wall time per phase (s).
     """
 
@@ -479,6 +489,7 @@ class PunchResult(Result):
     contact_half_width_bounds: tuple
     stick_half_width: float
     stick_half_width_bounds: tuple
+    channels: dict
 
     DESCRIPTION = {
         **Result.DESCRIPTION,
@@ -510,7 +521,8 @@ class PunchResult(Result):
                 "contact_half_width": self.contact_half_width,
                 "contact_half_width_bounds": self.contact_half_width_bounds,
                 "stick_half_width": self.stick_half_width,
-                "stick_half_width_bounds": self.stick_half_width_bounds}
+                "stick_half_width_bounds": self.stick_half_width_bounds,
+                "channels": channel_data(self.channels)}
 
 
 def solve_punch(case: PunchCase, *,
@@ -565,6 +577,7 @@ def solve_punch(case: PunchCase, *,
     width_c = slide + stick
     path_step = np.array([0] + [row[4] for row in sol.path])
     pair_states = tuple(PairState(v) for v in states)
+    chans = channels(problem, sol)
     assembly, u, stats = ps.assembly, ps.u, ps.stats
     del ps, sol       # release the contact path's per-increment arrays inside the timed phase
     timer.lap("read-off")
@@ -577,7 +590,8 @@ def solve_punch(case: PunchCase, *,
                        slide_fraction=slide / width_c if width_c > 0 else 0.0,
                        paper_ratio=100.0 * slide / stick if stick > 0 else math.inf,
                        contact_half_width=contact[0], contact_half_width_bounds=contact[1],
-                       stick_half_width=stick_end[0], stick_half_width_bounds=stick_end[1])
+                       stick_half_width=stick_end[0], stick_half_width_bounds=stick_end[1],
+                       channels=chans)
 
 
 def _first_contact(ps, lay: _Layout) -> str:

@@ -43,12 +43,12 @@ from ..description import (Arc, Boundary, BoundarySupport, Channel, ChannelStep,
                            Readout, Region, RigidCore, RigidDriver, SceneDescription, Segment, Site,
                            SupportKind)
 from ..recovery import polar_stress, stress_at
-from ..results import Result, StepState, pair_gaps
+from ..results import Result, StepState, channel_data, pair_gaps
 from ..validate import integer, real
 from .two_pin_mesh import TwoPinMesh, build_two_pin_mesh
 
 __all__ = ["TwoPinMeshSpec", "TwoPinCase", "TwoPinResult", "HoleEdge", "solve_two_pin",
-           "two_pin_problem", "MAX_CLEARANCE"]
+           "two_pin_problem", "MAX_CLEARANCE", "describe", "mesh_sites"]
 
 #: Largest clearance / R: the pins' surface nodes sit on the rays of the hole nodes.
 MAX_CLEARANCE = 0.25
@@ -210,19 +210,27 @@ def describe(case: TwoPinCase) -> SceneDescription:
         tuple(cores))
 
 
-def two_pin_problem(case: TwoPinCase) -> tuple[ContactProblem, list[PathStep], TwoPinMesh]:
-    """The core's problem and load path for ``case``, from its description (:func:`describe`):
-    one interface per hole, the link a driver on both pins' cores."""
-    desc = describe(case)
-    R, c = case.radius, case.clearance
-    tm = build_two_pin_mesh(R, c, (min(c),) * 2, case.pitch, case.width, case.edge_distance,
-                            case.length, full=case.full_model, level=case.mesh.level,
-                            core=case.core)
+def mesh_sites(case: TwoPinCase) -> tuple[TwoPinMesh, dict]:
+    """The two-pin mesh of ``case`` and its nodes on the described boundaries and cores, by
+    name (:mod:`hybrid.discretize`)."""
+    c = case.clearance
+    tm = build_two_pin_mesh(case.radius, c, (min(c),) * 2, case.pitch, case.width,
+                            case.edge_distance, case.length, full=case.full_model,
+                            level=case.mesh.level, core=case.core)
     sites = {"reacted edge": tm.reacted_edge, "free edge": tm.free_edge,
              "plate symmetry": tm.symmetry_plate, "pin symmetry": tm.symmetry_pins}
     for k, name in enumerate(PINS):
         sites.update({f"hole_{k + 1}": tm.pairs[k][:, 1], f"{name} surface": tm.pairs[k][:, 0],
                       f"{name} core": tm.cores[k]})
+    return tm, sites
+
+
+def two_pin_problem(case: TwoPinCase) -> tuple[ContactProblem, list[PathStep], TwoPinMesh]:
+    """The core's problem and load path for ``case``, from its description (:func:`describe`):
+    one interface per hole, the link a driver on both pins' cores."""
+    desc = describe(case)
+    R = case.radius
+    tm, sites = mesh_sites(case)
     th = tm.theta
     radial = np.column_stack([np.cos(th), np.sin(th)])
     tangent = np.column_stack([-np.sin(th), np.cos(th)])
@@ -299,7 +307,7 @@ class TwoPinResult(Result):
         return {**super().to_dict(), "pin_loads": self.pin_loads, "load_share": self.load_share,
                 "bearing_stress": self.bearing_stress,
                 "mean_bearing_stress": self.mean_bearing_stress,
-                "channels": {n: {"u": ch.u, "F": ch.F} for n, ch in self.channels.items()},
+                "channels": channel_data(self.channels),
                 "holes": [h.to_dict() for h in self.holes]}
 
 
