@@ -18,11 +18,12 @@ import numpy as np
 
 from .validate import boolean, integer, real
 from .linalg import Backend
-from .materials import Material
+from .materials import Material, Plane
 from .strength.laminate import Laminate
 
 __all__ = ["Model", "ElementFamily", "Control", "Load", "LoadStep", "LoadSpec", "history",
-           "ContactAlgorithm", "SolverOptions", "CaseData", "LaminatePlate", "spec_from_dict"]
+           "ContactAlgorithm", "SolverOptions", "CaseData", "LaminatePlate", "PinnedPlate",
+           "spec_from_dict"]
 
 
 def _check(cond: bool, message: str) -> None:
@@ -301,6 +302,31 @@ class CaseData:
         d = self.to_dict()
         d.pop("name")
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+
+class PinnedPlate:
+    """A case mixin (before :class:`CaseData`) for a plate with pinned holes (the pin and
+    two-pin scenes): fields ``plate``, ``pin``, ``radius``, ``core``, ``model``."""
+
+    def _check_pinned(self) -> None:
+        """The checks the pinned scenes share, to call before their own: the pin by default
+        steel (E = 30, nu = 0.3) in the plate's 2D idealisation; the fields; plate and pin in
+        one idealisation; ``radius`` > 0; ``core`` in (0, 0.5]; the ``model``, half only for a
+        plate mirror symmetric about the load axis."""
+        if self.pin is None:
+            plane = self.plate.plane if isinstance(self.plate, Material) else Plane.STRESS
+            object.__setattr__(self, "pin", Material.isotropic(30.0, 0.3, plane))
+        self._check_fields()
+        _check(self.plate.plane is self.pin.plane,
+               f"plate ({self.plate.plane.value}) and pin ({self.pin.plane.value}) must use the same "
+               "2D idealisation")
+        object.__setattr__(self, "radius", real("radius", self.radius, positive=True))
+        object.__setattr__(self, "core", real("core", self.core, positive=True, hi=0.5))
+        object.__setattr__(self, "model", _enum(Model, "model", self.model))
+        if self.model is Model.HALF:
+            _check(self.mirror_symmetric,
+                   f"a plate fiber angle of {self.plate.angle} deg couples normal and shear stress: "
+                   "the problem is not symmetric about the load axis; use model 'full' or 'auto'")
 
 
 class LaminatePlate:

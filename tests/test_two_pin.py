@@ -266,3 +266,19 @@ def test_study_sweep_runs(tmp_path):
     assert rows[1]["share_2"] == 0.0 and rows[1]["share_2_drag"] == 0.0
     assert rows[0]["share_2_drag"] < rows[0]["share_2_spring"]
     assert all(p.exists() for p in plot(rows, C, tmp_path))
+
+
+
+@pytest.mark.parametrize("cls", [PinCase, TwoPinCase], ids=["pin", "two_pin"])
+@pytest.mark.parametrize("change,words", [
+    ({"radius": -1.0}, "radius must be > 0, got -1.0"),
+    ({"core": 0.7}, "core must lie in"),
+    ({"pin": Material.isotropic(30.0, 0.3, "strain")}, "same 2D idealisation"),
+    ({"model": "half", "plate": hybrid.paper_material(1.5, 0.05, 0.3, False, angle=30.0)},
+     "fiber angle of 30.0 deg"),
+], ids=["radius", "core", "idealisation", "half-off-axis"])
+def test_pinned_plates_share_their_case_checks(cls, change, words):
+    # one set of checks (hybrid.case.PinnedPlate) for both pinned scenes, in one line each
+    with pytest.raises(ValueError, match=words) as err:
+        cls(**{"plate": PLATE, **change})
+    assert "\n" not in str(err.value)

@@ -39,8 +39,8 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 from ..validate import integer, real
-from ..case import (CaseData, Control, ElementFamily, LaminatePlate, Load, LoadSpec, Model, SolverOptions,
-                    _check, _enum)
+from ..case import (CaseData, Control, ElementFamily, LaminatePlate, Load, LoadSpec, Model, PinnedPlate,
+                    SolverOptions, _check, _enum)
 from ..contact import PairState
 from ..core import Timer, channels, solve_paths, solve_problem
 from ..materials import Material, Plane
@@ -99,7 +99,7 @@ MAX_INTERFERENCE = 0.02
 
 
 @dataclass(frozen=True)
-class PinCase(LaminatePlate, CaseData):
+class PinCase(PinnedPlate, LaminatePlate, CaseData):
     """One pin-loaded hole.
 
     ``plate``: the laminate (any :class:`Material`, plane stress for a thin laminate, or a
@@ -149,14 +149,7 @@ class PinCase(LaminatePlate, CaseData):
 
     def __post_init__(self) -> None:
         self._take_laminate()
-        if self.pin is None:
-            object.__setattr__(self, "pin", steel(self.plate.plane if isinstance(self.plate, Material)
-                                                  else Plane.STRESS))
-        self._check_fields()
-        _check(self.plate.plane is self.pin.plane,
-               f"plate ({self.plate.plane.value}) and pin ({self.pin.plane.value}) must use the same "
-               "2D idealisation")
-        object.__setattr__(self, "radius", real("radius", self.radius, positive=True))
+        self._check_pinned()
         object.__setattr__(self, "mu", real("friction coefficient mu", self.mu, nonnegative=True,
                                             finite=False))
         c = real("clearance", self.clearance)
@@ -175,13 +168,8 @@ class PinCase(LaminatePlate, CaseData):
                "between the hole and the free edge is too thin")
         _check(self.width > 2.5 * R, f"width {self.width} must exceed 2.5 R = {2.5 * R}")
         _check(self.length > 1.25 * R, f"length {self.length} must exceed 1.25 R = {1.25 * R}")
-        object.__setattr__(self, "core", real("core", self.core, positive=True, hi=0.5))
-        object.__setattr__(self, "model", _enum(Model, "model", self.model))
         object.__setattr__(self, "reacted_edge", _enum(ReactedEdge, "reacted_edge", self.reacted_edge))
         if self.model is Model.HALF:
-            _check(self.mirror_symmetric,
-                   f"a plate fiber angle of {self.plate.angle} deg couples normal and shear stress: "
-                   "the problem is not symmetric about the load axis; use model 'full' or 'auto'")
             _check(not self.tangential, "a transverse load breaks the symmetry about the load axis; "
                    "use model 'full' or 'auto'")
         for i, st in enumerate(self.history):
@@ -269,8 +257,9 @@ def describe(case: PinCase) -> SceneDescription:
     return SceneDescription(
         "pin", Extent.FULL if full else Extent.HALF,
         () if full else ("plate symmetry", "pin symmetry"),
-        (Region("pin", case.pin, ("pin surface",)),
-         Region("plate", case.plate, ("hole", "reacted edge", "free edge", "plate sides"))),
+        (Region("pin", case.pin, ("pin surface",) + (() if full else ("pin symmetry",))),
+         Region("plate", case.plate, ("hole", "reacted edge", "free edge", "plate sides")
+                + (() if full else ("plate symmetry",)))),
         tuple(boundaries), tuple(supports),
         (RigidDriver("pin", ["pin core"], channels),),
         (Traction("bypass", "free edge", (1.0, 0.0)),) if bypass else (),

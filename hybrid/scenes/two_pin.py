@@ -31,11 +31,12 @@ from typing import Callable
 
 import numpy as np
 
-from ..case import CaseData, Control, ElementFamily, Load, LoadSpec, Model, SolverOptions, _check, _enum
+from ..case import (CaseData, Control, ElementFamily, Load, LoadSpec, Model, PinnedPlate, SolverOptions,
+                    _check, _enum)
 from ..contact import PairState, PathStep
 from ..contact_edge import zone_ends
 from ..core import Timer, channels, solve_problem
-from ..materials import Material, Plane
+from ..materials import Material
 from ..meshing import HOLE_CELLS
 from ..problem import Axis, ContactInterface, ContactProblem, Friction
 from .. import discretize
@@ -76,7 +77,7 @@ def _pair(name: str, value, **checks) -> tuple[float, float]:
 
 
 @dataclass(frozen=True)
-class TwoPinCase(CaseData):
+class TwoPinCase(PinnedPlate, CaseData):
     """Two pinned holes in a row, driven by one rigid link.
 
     ``plate``: its material (plane stress for a thin laminate); ``pin``: both pins' (default
@@ -111,15 +112,8 @@ class TwoPinCase(CaseData):
     _SPECS = {"mesh": TwoPinMeshSpec, "solver": SolverOptions}
 
     def __post_init__(self) -> None:
-        if self.pin is None:
-            plane = self.plate.plane if isinstance(self.plate, Material) else Plane.STRESS
-            object.__setattr__(self, "pin", Material.isotropic(30.0, 0.3, plane))
-        self._check_fields()
-        _check(self.plate.plane is self.pin.plane,
-               f"plate ({self.plate.plane.value}) and pin ({self.pin.plane.value}) must use the same "
-               "2D idealisation")
-        R = real("radius", self.radius, positive=True)
-        object.__setattr__(self, "radius", R)
+        self._check_pinned()
+        R = self.radius
         c = _pair("clearance", self.clearance, nonnegative=True)
         _check(max(c) <= MAX_CLEARANCE * R, f"clearance {c!r} exceeds {MAX_CLEARANCE} R: the pin's "
                "surface nodes sit on the rays of the hole nodes; so small a pin is not meshed")
@@ -134,12 +128,6 @@ class TwoPinCase(CaseData):
                         ("length", self.length)):
             _check(v == S or v >= S + h0, f"{name} = {v!r} must equal pitch / 2 = {S!r} or exceed "
                    f"it by one level-0 hole cell ({h0:.4g}): the holes' O-grid squares reach it")
-        object.__setattr__(self, "core", real("core", self.core, positive=True, hi=0.5))
-        object.__setattr__(self, "model", _enum(Model, "model", self.model))
-        if self.model is Model.HALF:
-            _check(self.mirror_symmetric,
-                   f"a plate fiber angle of {self.plate.angle} deg couples normal and shear stress: "
-                   "the problem is not symmetric about the load axis; use model 'full' or 'auto'")
         for i, st in enumerate(self.history):
             _check(st.tangential == 0.0, f"load step {i + 1} has a transverse load "
                    f"({st.tangential}): only a load along the row's axis is modelled")
@@ -199,7 +187,8 @@ def describe(case: TwoPinCase) -> SceneDescription:
         "two_pin", Extent.FULL if full else Extent.HALF,
         () if full else ("plate symmetry", "pin symmetry"),
         tuple(Region(name, case.pin, (f"{name} surface",)) for name in PINS)
-        + (Region("plate", case.plate, ("reacted edge", "free edge", "hole_1", "hole_2")),),
+        + (Region("plate", case.plate, ("reacted edge", "free edge", "hole_1", "hole_2")
+                  + (() if full else ("plate symmetry",))),),
         tuple(boundaries), tuple(supports),
         (RigidDriver("link", [core.name for core in cores], channels),), (), tuple(interfaces),
         tuple(path),
