@@ -41,17 +41,22 @@ Loading and supports, by name:
 Read-off: :class:`Readout` ``(quantities, normalisation, sign_convention)``: the result
 attributes a user reads, what their stresses are divided by, and the signs.
 
-:class:`SceneDescription` ``(scene, extent, symmetry, regions, boundaries, cores, supports,
-drivers, tractions, interfaces, path, readout)`` validates every cross reference: an unknown
+:class:`SceneDescription` ``(scene, extent, symmetry, regions, boundaries, supports, drivers,
+tractions, interfaces, path, readout, cores)`` validates every cross reference: an unknown
 boundary, core, region or channel name raises ``ValueError`` naming it. ``extent`` is the
 :class:`Extent` modelled (``HALF``, ``QUARTER``, ``FULL``), ``symmetry`` the names of the
 boundaries on the symmetry lines. :meth:`SceneDescription.channel_names` lists the load
 channels in the order hybrid's problem has them (drivers' channels, then tractions').
 
-How verification reads it (e.g. the pin): facet markers from ``boundary(name).distance(x) <=
-tol``, Dirichlet conditions from ``supports`` (a :class:`SupportKind` per site), the driven
-dofs from ``drivers`` (their ``Channel`` names as the result's channel names), Neumann terms
-from ``tractions``, each interface's friction from ``interface(name).friction``.
+How a solver reads it: facet markers from ``boundary(name).distance(x) <= tol``
+(:func:`verification.model.boundary_markers`), Dirichlet conditions from ``supports`` (a
+:class:`SupportKind` per site; :meth:`verification.model.Model.described_supports`), the
+driven dofs from ``drivers`` (their ``Channel`` names the result's channel names), Neumann
+terms from ``tractions``, each interface's friction from ``interface(name).friction``; hybrid
+through :mod:`hybrid.discretize`. The pin's names: boundaries ``hole``, ``pin surface``,
+``reacted edge``, ``free edge``, ``plate sides`` (+ ``plate symmetry``, ``pin symmetry`` on the
+half model), core ``pin core``, channels ``pin_x`` (+ ``pin_y`` full, ``bypass`` with a bypass
+traction on ``free edge``), interface ``pin``.
 """
 from __future__ import annotations
 
