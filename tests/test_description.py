@@ -276,3 +276,14 @@ def test_verification_two_pin_channels_are_the_description_s():
                                     plate=hybrid.Material.isotropic(10.0, 0.3, "stress"))
     res = solve_two_pin(case, level=0)
     assert list(res.channels) == hybrid.describe(case).channel_names
+
+
+@pytest.mark.dolfinx
+def test_verification_open_hole_channels_are_the_description_s_and_hybrid_s():
+    from verification.scenes.open_hole import solve_open_hole
+    case = half(example("open_hole"))
+    res = solve_open_hole(case, degree=1, level=0)
+    assert list(res.channels) == hybrid.describe(case).channel_names
+    # the bypass amplitude, the same number in both solvers' JSON
+    hyb = hybrid.solve(case.with_(mesh=hybrid.OpenHoleMeshSpec(level=0))).to_dict()["channels"]
+    assert res.to_dict()["channels"] == hyb == {"bypass": {"p": case.bypass}}

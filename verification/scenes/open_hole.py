@@ -151,4 +151,5 @@ def _solve(case: OpenHoleCase, degree: int, level: int, comm) -> OpenHoleVerific
     return OpenHoleVerificationResult(
         case=case, hole=hole, kt=kt, kt_theta=kt_theta, kt_net=kt * (W - 2 * R) / W,
         stats=stats, options=options, _stress_at=stress_at,
+        channels={name: {"p": step.target(name)} for name in model.description.channel_names},
         _fields={"model": model, "sigma": sigma, "u": u})

@@ -29,7 +29,9 @@ class OpenHoleVerificationResult(FieldResult):
         the facet midpoints straddle the peak (at 90 deg on a symmetric plate), which the
         largest sample alone misses by O(facet^2) (~1 % on a UD 0 deg ply at level 1).
     ``kt_net``: ``kt (W - 2 R) / W``. ``stats``, ``options``: as for
-        :class:`~verification.VerificationResult`.
+        :class:`~verification.VerificationResult`. ``channels``: the load channels by the
+        description's names (:func:`hybrid.describe`), ``{"bypass": {"p": the bypass stress}}``
+        as hybrid's ``to_dict``.
     """
 
     case: OpenHoleCase
@@ -39,6 +41,7 @@ class OpenHoleVerificationResult(FieldResult):
     kt_net: float
     stats: dict
     options: dict
+    channels: dict
     _stress_at: Optional[Callable[[np.ndarray], np.ndarray]] = field(default=None, repr=False)
     _fields: Optional[dict] = field(default=None, repr=False)
 
@@ -59,6 +62,7 @@ class OpenHoleVerificationResult(FieldResult):
             "meta": self.meta(), "case": self.case.to_dict(), "options": self.options,
             "bypass": self.case.bypass, "hole": self.hole.to_dict(), "kt": self.kt,
             "kt_theta": self.kt_theta, "kt_net": self.kt_net, "stats": self.stats,
+            "channels": self.channels,
         })
 
 
