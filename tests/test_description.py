@@ -287,3 +287,17 @@ def test_verification_open_hole_channels_are_the_description_s_and_hybrid_s():
     # the bypass amplitude, the same number in both solvers' JSON
     hyb = hybrid.solve(case.with_(mesh=hybrid.OpenHoleMeshSpec(level=0))).to_dict()["channels"]
     assert res.to_dict()["channels"] == hyb == {"bypass": {"p": case.bypass}}
+
+
+@pytest.mark.slow
+@pytest.mark.dolfinx
+def test_verification_punch_channels_are_the_description_s():
+    from verification.scenes.punch import solve_punch
+    case = hybrid.paper_case("T2-07")
+    res = solve_punch(case, degree=1, level=0)
+    data = res.to_dict()["channels"]
+    assert list(data) == hybrid.describe(case).channel_names == ["platen_y"]
+    # the platen's u_y and F_y at the end of the path: hybrid's load_path columns 1 and 3
+    assert data["platen_y"] == {"u": res.load_path[-1, 1], "F": res.load_path[-1, 3]}
+    # sigma_av is that force over the loaded width: multiplied back, equal to round-off
+    assert data["platen_y"]["F"] == pytest.approx(res.sigma_av * case.face_width, rel=1e-12)

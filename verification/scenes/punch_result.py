@@ -6,7 +6,7 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from hybrid import PairState, PunchCase, SurfaceDistribution
+from hybrid import PairState, PunchCase, SurfaceDistribution, describe
 from hybrid.output import fenicsx_method
 from hybrid.results import jsonable
 from hybrid.scenes.punch import PunchResult
@@ -99,6 +99,10 @@ class VerificationResult(FieldResult):
         other fields describe the end of the last step.
     ``load_path`` (n, 4): platen u_x, u_y, F_x, F_y at the start and after every converged
         sub-step (hybrid's columns and signs); ``path_step``: the load step of each row.
+    ``channels``: the platen's load channels by the description's names
+        (:func:`hybrid.describe`: ``platen_y``, with a tangential load ``platen_x``), each
+        ``{"u", "F"}`` at the end of the path (the ``load_path`` columns of its axis), as
+        hybrid's ``to_dict``.
     """
 
     case: PunchCase
@@ -132,6 +136,13 @@ class VerificationResult(FieldResult):
     }
 
     @property
+    def channels(self) -> dict:
+        """See the class docstring."""
+        return {c.name: {"u": float(self.load_path[-1, c.axis]),
+                         "F": float(self.load_path[-1, 2 + c.axis])}
+                for d in describe(self.case).drivers for c in d.channels}
+
+    @property
     def method(self) -> str:
         mesh = self.options["mesh"]
         return fenicsx_method(self.options["degree"], mesh["level"],
@@ -148,4 +159,5 @@ class VerificationResult(FieldResult):
             "surface": self.surface.to_dict(), "stats": self.stats,
             "steps": [st.to_dict() for st in self.steps],
             "load_path": self.load_path, "path_step": self.path_step,
+            "channels": self.channels,
         })
