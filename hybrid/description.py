@@ -349,7 +349,8 @@ class Interface:
 @dataclass(frozen=True)
 class ChannelStep:
     """One load step: ``control`` (of the channels that follow the step's control) and
-    ``targets`` ``{channel: value at the end of the step}`` (see the module docstring)."""
+    ``targets`` ``{channel: value at the end of the step}`` (see the module docstring; kept as
+    a tuple of (channel, value) pairs, hashable; :meth:`target` reads one)."""
 
     control: Control
     targets: Mapping = field(default_factory=dict)
