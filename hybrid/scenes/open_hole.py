@@ -18,26 +18,30 @@ detected (no error; the linear response is returned).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from enum import Enum
 
 import numpy as np
 from scipy.integrate import trapezoid
 
-from ..assembly import edge_load
 from ..case import CaseData, ElementFamily, LaminatePlate, SolverOptions, _check, _enum
 from ..contact import PathStep
-from ..core import Timer, solve_problem
+from ..core import Timer, channels, solve_problem
 from ..materials import Material
-from ..problem import Axis, ContactProblem, DistributedLoad, Support
+from ..problem import ContactProblem
+from .. import discretize
+from ..case import Control
+from ..description import (Arc, Boundary, BoundarySupport, ChannelStep, Extent, Readout, Region,
+                           SceneDescription, Segment, Site, SupportKind, Traction)
 from ..recovery import polar_stress, stress_at
-from ..results import PlyReadout, Result, StepState
+from ..results import PlyReadout, Result, StepState, channel_data
 from ..strength import Laminate
 from ..validate import integer, real
 from .open_hole_mesh import OpenHoleMesh, build_open_hole_mesh, estimated_dofs
 
 __all__ = ["HoleModel", "OpenHoleMeshSpec", "OpenHoleCase", "HoleEdge", "OpenHoleResult",
-           "open_hole_problem", "solve_open_hole"]
+           "open_hole_problem", "solve_open_hole", "describe", "mesh_sites"]
 
 
 class HoleModel(str, Enum):
@@ -124,23 +128,59 @@ class OpenHoleCase(LaminatePlate, CaseData):
         return super().from_dict(data)
 
 
-def open_hole_problem(case: OpenHoleCase) -> tuple[ContactProblem, list[PathStep], OpenHoleMesh]:
-    """The core's (linear) problem, its one-step load path and the mesh for ``case``."""
+def describe(case: OpenHoleCase) -> SceneDescription:
+    """The solver-neutral description of ``case`` (:mod:`hybrid.description`): the plate (the
+    quarter x, y >= 0 or the full plate) with its traction-free ``hole``, the ``bypass``
+    traction on the ends, symmetry rollers on the quarter's axes or two anchors on the full
+    plate; no contact, no driver."""
+    R, a, b = case.radius, 0.5 * case.length, 0.5 * case.width
+    full = case.full_model
+    boundaries = [Boundary("hole", [Arc((0.0, 0.0), R, 0.0, (2.0 if full else 0.5) * math.pi)]),
+                  Boundary("right edge", [Segment((a, -b if full else 0.0), (a, b))]),
+                  Boundary("top edge", [Segment((-a if full else 0.0, b), (a, b))])]
+    tractions = [Traction("bypass", "right edge", (1.0, 0.0))]
+    if full:
+        boundaries += [Boundary("left edge", [Segment((-a, -b), (-a, b))]),
+                       Boundary("bottom edge", [Segment((-a, -b), (a, -b))])]
+        tractions.append(Traction("bypass", "left edge", (-1.0, 0.0)))
+        supports = (BoundarySupport(Site("left edge", (-a, 0.0)), SupportKind.FIXED),
+                    BoundarySupport(Site("right edge", (a, 0.0)), SupportKind.ROLLER_Y))
+        symmetry = ()
+    else:
+        boundaries += [Boundary("symmetry x = 0", [Segment((0.0, R), (0.0, b))]),
+                       Boundary("symmetry y = 0", [Segment((R, 0.0), (a, 0.0))])]
+        supports = (BoundarySupport("symmetry x = 0", SupportKind.ROLLER_X),
+                    BoundarySupport("symmetry y = 0", SupportKind.ROLLER_Y))
+        symmetry = ("symmetry x = 0", "symmetry y = 0")
+    return SceneDescription(
+        "open_hole", Extent.FULL if full else Extent.QUARTER, symmetry,
+        (Region("plate", case.plate, tuple(b.name for b in boundaries)),), tuple(boundaries),
+        supports, (), tuple(tractions), (), (ChannelStep(Control.FORCE, {"bypass": case.bypass}),),
+        Readout(("hole", "kt", "kt_theta", "kt_net", "net_section", "channels"),
+                OpenHoleResult.DESCRIPTION["normalisation"],
+                "tension positive; theta degrees counter-clockwise from the load axis +x"))
+
+
+def mesh_sites(case: OpenHoleCase) -> tuple[OpenHoleMesh, dict]:
+    """The open-hole mesh of ``case`` and its nodes on the described boundaries, by name
+    (:mod:`hybrid.discretize`)."""
     om = build_open_hole_mesh(case.radius, case.width, case.length, full=case.full_model,
                               level=case.mesh.level)
+    return om, {"hole": om.hole, "right edge": om.right, "left edge": om.left,
+                "symmetry x = 0": om.symmetry_x, "symmetry y = 0": om.symmetry_y}
+
+
+def open_hole_problem(case: OpenHoleCase) -> tuple[ContactProblem, list[PathStep], OpenHoleMesh]:
+    """The core's (linear) problem, its one-step load path and the mesh for ``case``, from its
+    description (:func:`describe`)."""
+    desc = describe(case)
+    om, sites = mesh_sites(case)
     mesh = om.mesh
-    unit = edge_load(mesh, om.right, (1.0, 0.0))
-    if om.full:
-        unit = unit + edge_load(mesh, om.left, (-1.0, 0.0))
-        supports = (Support("anchor x", [om.origin_left], Axis.X),
-                    Support("anchor y", [om.origin_left, om.origin_right], Axis.Y))
-    else:
-        supports = (Support("symmetry x = 0", om.symmetry_x, Axis.X),
-                    Support("symmetry y = 0", om.symmetry_y, Axis.Y))
     problem = ContactProblem(mesh, np.full(mesh.ncells, case.plate, dtype=object),
-                             np.ones(mesh.ncells), case.mesh.element.value, supports=supports,
-                             loads=(DistributedLoad("bypass", unit),))
-    return problem, [PathStep((), (), (case.bypass,))], om
+                             np.ones(mesh.ncells), case.mesh.element.value,
+                             supports=discretize.supports(desc, sites, mesh),
+                             loads=discretize.loads(desc, sites, mesh))
+    return problem, discretize.load_path(desc, problem), om
 
 
 @dataclass(frozen=True, eq=False)
@@ -170,6 +210,7 @@ class OpenHoleResult(Result, PlyReadout):
       R <= |y| <= W / 2 against its nominal ``W / (W - 2 R)`` (equilibrium of the recovered
       stresses) and its peak.
     * ``steps`` (one, no pairs), ``load_path`` (2, 1): the bypass amplitude.
+    * ``channels``: ``{"bypass": LoadChannel}`` (:func:`describe`; ``.p`` the bypass stress).
     """
 
     open_hole_mesh: OpenHoleMesh
@@ -179,6 +220,7 @@ class OpenHoleResult(Result, PlyReadout):
     kt_theta: float
     kt_net: float
     net_section: dict
+    channels: dict
 
     DESCRIPTION = {**Result.DESCRIPTION,
                    "normalisation": "hole-edge stresses, kt and net_section divided by the bypass "
@@ -195,7 +237,7 @@ class OpenHoleResult(Result, PlyReadout):
     def to_dict(self) -> dict:
         return {**super().to_dict(), "bypass": self.bypass, "hole": self.hole.to_dict(),
                 "kt": self.kt, "kt_theta": self.kt_theta, "kt_net": self.kt_net,
-                "net_section": self.net_section}
+                "net_section": self.net_section, "channels": channel_data(self.channels)}
 
 
 def solve_open_hole(case: OpenHoleCase) -> OpenHoleResult:
@@ -222,4 +264,5 @@ def solve_open_hole(case: OpenHoleCase) -> OpenHoleResult:
                           path_step=np.array([0, 0]),
                           stats=Result.finish_stats(ps.stats, timer.times), open_hole_mesh=om,
                           bypass=s, hole=hole, kt=float(stt[i]), kt_theta=float(theta[i]),
-                          kt_net=float(stt[i] * (W - 2 * R) / W), net_section=net_section)
+                          kt_net=float(stt[i] * (W - 2 * R) / W), net_section=net_section,
+                          channels=channels(problem, ps.solution))
