@@ -282,13 +282,7 @@ def test_every_scene_has_its_result_classes_in_both_methods():
     assert set(_result_classes()) == set(hybrid.scenes.SCENES)
 
 
-_NO_PIN_NORMALIZATION = pytest.mark.xfail(
-    strict=True, reason="hybrid.PinResult.DESCRIPTION has no normalization entry "
-    "(hybrid/scenes/pin.py, left to the scene-description change); verification's pin has one")
-
-
-@pytest.mark.parametrize("scene", [pytest.param(s, marks=_NO_PIN_NORMALIZATION) if s == "pin" else s
-                                   for s in sorted(_result_classes())])
+@pytest.mark.parametrize("scene", sorted(_result_classes()))
 def test_both_methods_describe_a_scenes_numbers_under_the_same_meta_keys(scene):
     # one JSON schema per scene: the meta block the two solvers write has the same description
     # keys (hybrid's own "validity" and the verification punch's "steps" aside)
@@ -296,10 +290,6 @@ def test_both_methods_describe_a_scenes_numbers_under_the_same_meta_keys(scene):
     assert h == v and {"units", "signs"} <= h
 
 
-@pytest.mark.xfail(strict=True, reason="hybrid.PinResult has no normalization entry, and the "
-                   "open hole's and two-pin's results spell it 'normalisation' (both methods): "
-                   "their DESCRIPTION is in hybrid/scenes and verification/scenes, left to the "
-                   "scene-description change")
 def test_every_result_names_its_units_signs_and_normalization():
     missing = {c.__name__: sorted({"units", "signs", "normalization"} - set(c.DESCRIPTION))
                for pair in _result_classes().values() for c in pair}

@@ -157,7 +157,7 @@ def describe(case: OpenHoleCase) -> SceneDescription:
         (Region("plate", case.plate, tuple(b.name for b in boundaries)),), tuple(boundaries),
         supports, (), tuple(tractions), (), (ChannelStep(Control.FORCE, {"bypass": case.bypass}),),
         Readout(("hole", "kt", "kt_theta", "kt_net", "net_section", "channels"),
-                OpenHoleResult.DESCRIPTION["normalisation"],
+                OpenHoleResult.DESCRIPTION["normalization"],
                 "tension positive; theta degrees counter-clockwise from the load axis +x"))
 
 
@@ -223,7 +223,7 @@ class OpenHoleResult(Result, PlyReadout):
     channels: dict
 
     DESCRIPTION = {**Result.DESCRIPTION,
-                   "normalisation": "hole-edge stresses, kt and net_section divided by the bypass "
+                   "normalization": "hole-edge stresses, kt and net_section divided by the bypass "
                                     "(the gross remote stress); kt_net by the net-section stress "
                                     "bypass W / (W - 2 R)",
                    "theta": "degrees from the load axis +x, counter-clockwise"}

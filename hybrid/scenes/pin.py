@@ -266,8 +266,7 @@ def describe(case: PinCase) -> SceneDescription:
         (Interface("pin", "pin surface", "hole", Friction.of(case.mu), case.clearance),),
         tuple(path),
         Readout(("hole", "tractions", "bearing_stress", "contact_arc", "pair_states", "channels"),
-                "hole-edge stresses and tractions divided by the bearing stress P / (2 R), P the "
-                "pin load of the whole joint; channels' forces those of the modelled part",
+                PinResult.DESCRIPTION["normalization"],
                 "tension positive; theta degrees counter-clockwise from the bearing direction +x"),
         (RigidCore("pin core", "pin", (c, 0.0), case.core * Rp),))
 
@@ -461,6 +460,12 @@ class PinResult(Result, PlyReadout):
     bypass_bearing_ratio: float | None = None
     event_u: np.ndarray | None = None
     event_bypass: np.ndarray | None = None
+
+    DESCRIPTION = {**Result.DESCRIPTION,
+                   "normalization": "hole-edge stresses and tractions divided by the bearing "
+                                    "stress P / (2 R), P the pin load of the whole joint; "
+                                    "bearing_stress, bypass_stress and fit_pressure in stress "
+                                    "units; the channels' forces those of the modelled part"}
 
     def range_checks(self) -> list[tuple[str, float, float]]:
         return super().range_checks() + [("gap_error (of the clearance)", self.gap_error,

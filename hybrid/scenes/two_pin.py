@@ -193,7 +193,7 @@ def describe(case: TwoPinCase) -> SceneDescription:
         (RigidDriver("link", [core.name for core in cores], channels),), (), tuple(interfaces),
         tuple(path),
         Readout(("pin_loads", "load_share", "holes", "channels", "mean_bearing_stress"),
-                TwoPinResult.DESCRIPTION["normalisation"],
+                TwoPinResult.DESCRIPTION["normalization"],
                 "tension positive; theta degrees about each hole's centre from +x, "
                 "counter-clockwise"),
         tuple(cores))
@@ -281,7 +281,7 @@ class TwoPinResult(Result):
     holes: tuple
 
     DESCRIPTION = {**Result.DESCRIPTION,
-                   "normalisation": "hole-edge stresses divided by the mean bearing stress "
+                   "normalization": "hole-edge stresses divided by the mean bearing stress "
                                     "P / (4 R), P the link's load; pin_loads, bearing_stress and "
                                     "the channels' forces of the whole joint (both halves)",
                    "theta": "degrees about each hole's centre from the load axis +x, "

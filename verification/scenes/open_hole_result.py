@@ -47,7 +47,7 @@ class OpenHoleVerificationResult(FieldResult):
 
     DESCRIPTION = {
         **FieldResult.DESCRIPTION,
-        "normalisation": "hole-edge stresses and kt divided by the bypass (the gross remote "
+        "normalization": "hole-edge stresses and kt divided by the bypass (the gross remote "
                          "stress); kt_net by the net-section stress bypass W / (W - 2 R)",
         "theta": "degrees from the load axis +x, counter-clockwise",
     }

@@ -67,7 +67,7 @@ class TwoPinVerificationResult(FieldResult):
 
     DESCRIPTION = {
         **FieldResult.DESCRIPTION,
-        "normalisation": "hole-edge stresses divided by the mean bearing stress P / (4 R), P the "
+        "normalization": "hole-edge stresses divided by the mean bearing stress P / (4 R), P the "
                          "sum of the pin loads; pin_loads, bearing_stress and the channels' "
                          "forces of the whole joint (both halves)",
         "theta": "degrees about each hole's centre from the load axis +x, counter-clockwise",
