@@ -105,6 +105,6 @@ def test_no_verification_scene_imports_another_and_the_generic_layer_imports_non
                 for m in scene}
     assert {m: d for m, d in crossing.items() if d} == {}
     generic = ("model", "forms", "nonlinear", "readoff", "tags", "result", "options", "errors",
-               "_compat", "_logging", "theory")
+               "_compat", "_logging", "theory", "hole_meshing")
     assert {g: sorted(graph[f"verification.{g}"] & set(scene)) for g in generic} == {
         g: [] for g in generic}

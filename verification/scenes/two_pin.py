@@ -64,7 +64,7 @@ _NORMAL_SAMPLES = 181
 
 class TwoPinModel(Model):
     """Mesh, tags, spaces, materials, friction field and supports of a two-pin case on the
-    half model. ``grid``: the :class:`~verification.scenes.two_pin_meshing.TwoPinGrid`;
+    half model. ``grid``: the :class:`~verification.hole_meshing.PinnedPlateGrid`;
     ``core_cells``: the local cells of both rigid cores; ``top``: the link's u_x (a Constant,
     > 0 pushing), the driver."""
 
