@@ -1,5 +1,5 @@
 """The pin-loaded hole in verification (dolfinx, displacement P1/P2, Nitsche contact with
-friction on the hole): its shared-interface mesh, what it refuses, its consistency, the
+friction on the hole): its own shared-interface mesh, what it refuses, its consistency, the
 command line, and cross-method checks against hybrid.solve_pin."""
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import hybrid
 from hybrid import Load, LoadStep, Material, PinCase
 from hybrid.theory import contact_modulus
 from verification import UnsupportedCase, check_supported
-from verification.scenes.pin_meshing import build_pin_grid, triangulate
+from verification.scenes.pin_meshing import build_pin_grid, pin_gap
 from verification.tags import BLOCK, PUNCH
 
 EPS = np.finfo(float).eps
@@ -37,16 +37,17 @@ def pin_case(plate=ISO, **kw) -> PinCase:
 
 # --- the mesh (numpy only) --------------------------------------------------------------------
 
-@pytest.mark.parametrize("clearance", [0.0, 0.01], ids=["neat", "clearance"])
+@pytest.mark.parametrize("full", [False, True], ids=["half", "full"])
 @pytest.mark.parametrize("level", [0, 1])
-def test_grid_is_a_conforming_triangulation_sharing_the_hole(level, clearance):
-    case = pin_case(clearance=clearance)
-    g = build_pin_grid(case, level)
-    R = case.radius
+def test_grid_is_its_own_conforming_triangulation_sharing_the_hole(level, full):
+    case = pin_case()
+    g = build_pin_grid(case, level, full)
+    R, H = case.radius, case.width / 2
     xy = g.nodes[g.cells]
     d1, d2 = xy[:, 1] - xy[:, 0], xy[:, 2] - xy[:, 0]
     area = 0.5 * (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
-    # every triangle counter-clockwise and not degenerate (hybrid's smallest cell is ~1e-3 R^2)
+    # every triangle counter-clockwise and not degenerate (the smallest, at the core's corners,
+    # is ~(pi R / 2 N)^2 / 4 ~ 1e-4 R^2 at level 1)
     assert area.min() > 1e-6 * R * R
     # conforming: an edge is shared by two triangles, or lies on the outer boundary
     e = np.sort(np.vstack([g.cells[:, [0, 1]], g.cells[:, [1, 2]], g.cells[:, [2, 0]]]), axis=1)
@@ -54,29 +55,61 @@ def test_grid_is_a_conforming_triangulation_sharing_the_hole(level, clearance):
     assert count.max() == 2
     x, y = g.nodes[edges[count == 1]].transpose(2, 0, 1)
     tol = 1e-12 * case.length
-    outer = (np.all(np.abs(y) <= tol, axis=1) | np.all(np.abs(y - case.width / 2) <= tol, axis=1)
+    outer = (np.all(np.abs(y - (-H if full else 0.0)) <= tol, axis=1)
+             | np.all(np.abs(y - H) <= tol, axis=1)
              | np.all(np.abs(x + case.length) <= tol, axis=1)
              | np.all(np.abs(x - case.edge_distance) <= tol, axis=1))
     assert outer.all()
-    # the hole: shared nodes on the circle by increasing angle; pin inside, plate outside;
-    # the total area is the plate's plus the pin's (the hole polygon cancels)
-    hole = g.nodes[g.hole]
-    assert np.abs(np.hypot(*hole.T) - R).max() <= 8 * EPS * R
-    assert np.all(np.diff(g.theta) > 0) and g.theta[0] == 0.0 and abs(g.theta[-1] - np.pi) < 1e-15
+    # the hole: its nodes on the circle by increasing angle, 48 * 2**level facets on the half
+    # circle (hybrid's angular resolution at the same level); pin inside, plate outside; the
+    # total area is the rectangle's (the hole polygon cancels)
+    (hole,) = g.holes
+    n = 48 * 2 ** level
+    assert len(g.hole_facets(0)) == (2 * n if full else n)
+    pts = g.nodes[hole]
+    assert np.abs(np.hypot(*pts.T) - R).max() <= 8 * EPS * R
+    np.testing.assert_allclose(np.mod(np.arctan2(pts[:, 1], pts[:, 0]), 2 * np.pi)[1:],
+                               g.theta[1:], rtol=0, atol=8 * EPS)   # round-off of cos, sin
+    assert np.all(np.diff(g.theta) > 0) and g.theta[0] == 0.0
     centroid_r = np.hypot(*xy.mean(axis=1).T)
     assert np.all(centroid_r[g.body == PUNCH] < R) and np.all(centroid_r[g.body == BLOCK] > R)
-    plate_box = case.width / 2 * (case.length + case.edge_distance)
+    plate_box = case.width * (0.5 if not full else 1.0) * (case.length + case.edge_distance)
     np.testing.assert_allclose(area.sum(), plate_box, rtol=1e-12)  # area sums: round-off
-    # the initial gap: zero at theta = 0, the clearance's c (1 - cos theta) to O(c^2 / R)
-    np.testing.assert_allclose(g.gap, clearance * (1 - np.cos(g.theta)),
-                               atol=clearance ** 2 / R + 1e-15)
+    # the pin disc (pi R^2, half of it on the half model) less the chords' polygonal error
+    # < (pi / N)^2 / 6 relative
+    np.testing.assert_allclose(area[g.body == PUNCH].sum(), np.pi * R * R * (1 if full else 0.5),
+                               rtol=(np.pi / n) ** 2 / 6)
+    # the rigid core (the cells within the square of half-size core R) is the whole square
+    a = g.core
+    core = np.all((np.abs(xy[..., 0]) <= a * (1 + 1e-9)) & (np.abs(xy[..., 1]) <= a * (1 + 1e-9)),
+                  axis=1)
+    np.testing.assert_allclose(area[core].sum(), (4 if full else 2) * a * a, rtol=1e-9)  # round-off
+    # the full model is the half model mirrored: the same node set
+    if full:
+        half = build_pin_grid(case, level).nodes
+        mirrored = np.unique(np.round(np.vstack([half, half * (1, -1)]) / 1e-9), axis=0)
+        assert np.array_equal(mirrored, np.unique(np.round(g.nodes / 1e-9), axis=0))
 
 
-def test_triangulate_splits_a_transition_cell_at_its_mid_node():
-    cells = np.array([[0, 1, 2, 3, -1], [4, 5, 6, 7, 8]])
-    tris, parent = triangulate(cells)
-    assert parent.tolist() == [0, 0, 1, 1, 1]
-    assert {tuple(t) for t in tris[2:]} == {(4, 8, 7), (8, 5, 6), (8, 6, 7)}
+@pytest.mark.parametrize("clearance", [0.0, 0.01, -0.005],
+                         ids=["neat", "clearance", "interference"])
+def test_pin_gap_is_the_offset_pins_distance_along_the_ray(clearance):
+    # independent: intersect the ray theta from the hole centre with the pin circle of radius
+    # R - c at (c, 0) numerically (brentq on |s e_r - c e_x| - (R - c)); the interference fit
+    # is the uniform -delta (hybrid's linearised concentric pin)
+    from scipy.optimize import brentq
+    R, th = 1.0, np.linspace(0.0, np.pi, 13)
+    g = pin_gap(R, clearance, th)
+    if clearance < 0:
+        np.testing.assert_array_equal(g, clearance)
+        return
+    c = clearance
+    s = [brentq(lambda s, t=t: np.hypot(s * np.cos(t) - c, s * np.sin(t)) - (R - c), 0.0, 2 * R,
+                xtol=1e-15) for t in th]
+    # brentq to xtol 1e-15 R (and its rtol 9e-16)
+    np.testing.assert_allclose(g, R - np.array(s), rtol=0, atol=1e-14)
+    assert g[0] == pytest.approx(0.0, abs=1e-15)
+    np.testing.assert_allclose(g, c * (1 - np.cos(th)), atol=c ** 2 / R + 1e-15)   # O(c^2 / R)
 
 
 # --- what verification refuses ------------------------------------------------------------------
@@ -195,25 +228,34 @@ def test_command_line_solves_a_toml_pin_case(tmp_path, capsys):
 
 # --- cross-method: hybrid (level 3, 0.47 deg pairs) against FEniCSx --------------------------------
 #
-# Measured (c = 2e-3 R, mu = 0.2, P / (E* c) = 2; FEniCSx's hole facets span 3.75 deg at level 0
-# and 1.875 deg at level 1; hybrid's level 4 changes none of the numbers below by more than 0.5 %):
+# Measured (c = 2e-3 R, mu = 0.2, P / (E* c) = 2; FEniCSx's own mesh, hole facets of 3.75 deg at
+# level 0 and 1.875 deg at level 1; hybrid's contact end located between its pairs; sigma_tt at
+# the FEniCSx facet midpoint nearest 90 deg, 89.06 and 90.94 deg being equidistant, and hybrid's
+# interpolated there):
 #
 #                          half-angle   stick arc   peak sigma_rr   sigma_tt at ~90 deg
-#   isotropic   hybrid L3   66.56        14.06       -1.0808         1.3291 (89.06 deg)
-#               P2 L1       66.56        14.06       -1.0768         1.3276
-#               P1 L1       65.63        13.13       -1.0769         1.3326
-#   orthotropic hybrid L3   64.69         3.75       -1.1198         4.7302 (89.06 deg)
-#               P2 L1       64.69         3.75       -1.1263         4.7085
-#               P1 L1       63.23         1.88       -1.1355         4.4400
+#   isotropic   hybrid L3   66.82                    -1.0808         1.2998
+#               P2 L1       66.56        14.06       -1.0808         1.2984
+#               P1 L1       65.63        13.13       -1.0956         1.3014
+#   orthotropic hybrid L3   64.91                    -1.1198         4.6309
+#               P2 L1       64.69         3.75       -1.1239         4.6114
+#               P1 L1       63.75         2.40       -1.1933         4.3533
 #
-# FEniCSx's own error (against hybrid level 4) falls from level 0 to 1: P2 sigma_tt 2.7 -> 1.0 %,
-# peak sigma_rr 1.4 -> 0.6 % (orthotropic); P1 sigma_tt 14.8 -> 6.6 % (orthotropic, first order).
+# On hybrid's nodes (the pin's mesh before it had its own) P2 L1 gave the same half-angles and
+# stick arcs, peak sigma_rr -1.0768 / -1.1263 (-0.36 / +0.58 % of hybrid, now +0.00 / +0.36 %),
+# sigma_tt -0.11 / -0.46 % (now -0.11 / -0.42 %); P1 L1 peak sigma_rr -0.36 / +1.40 % (now +1.37 /
+# +6.6 %, level 2 +4.0 %: the first-order triangles at the hole are near square here, hybrid's
+# radially finer).
+# FEniCSx's own error (against hybrid level 4) fell from level 0 to 1 on hybrid's nodes: P2
+# sigma_tt 2.7 -> 1.0 %, peak sigma_rr 1.4 -> 0.6 % (orthotropic); P1 sigma_tt 14.8 -> 6.6 %.
 PLATES = {"isotropic": ISO, "orthotropic": ORTHO}
 #: (degree, plate): (angle tolerance in facets, peak sigma_rr rtol, sigma_tt at 90 deg rtol)
 TOLERANCES = {
     (2, "isotropic"): (1.0, 0.015, 0.02), (2, "orthotropic"): (1.0, 0.015, 0.02),
-    (1, "isotropic"): (1.0, 0.015, 0.02), (1, "orthotropic"): (1.0, 0.03, 0.10),
+    (1, "isotropic"): (1.0, 0.015, 0.02), (1, "orthotropic"): (1.0, 0.08, 0.10),
 }
+# P1 orthotropic peak sigma_rr: the constant stress of the facet's triangle, measured +6.6 % at
+# level 1 and +4.0 % at level 2 (half-angle 64.43 deg): discretization error, converging
 FACET = 1.875   # degrees: a hole facet of the FEniCSx level-1 mesh
 
 

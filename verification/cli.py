@@ -81,7 +81,8 @@ def _pin_arguments(q: argparse.ArgumentParser) -> None:
     q.add_argument("--mu", type=float, default=None, help="override the friction coefficient")
     q.add_argument("--clearance", type=float, default=None, help="override the radial clearance")
     q.add_argument("--degree", type=int, default=1, choices=(1, 2))
-    q.add_argument("--level", type=int, default=1, help="mesh level (hybrid's pin mesh nodes)")
+    q.add_argument("--level", type=int, default=1,
+                   help="mesh level (48 * 2**level facets per half hole)")
     add_output_arguments(q)
     add_common_arguments(q)
 

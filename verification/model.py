@@ -250,16 +250,23 @@ class Model:
         scene)."""
         return fem.locate_dofs_topological(self.sub(comp), 2, self.core_cells)
 
-    def _rigid_core_supports(self, top_value, clamped: bool) -> list:
-        """The supports of a pinned plate on the half model: pinned unused dofs, symmetry
-        (u_y = 0 on y = 0, both bodies), the reacted edge (tag REACTED: u_x = 0, ``clamped``
-        also u_y), the rigid cores ``core_cells`` (u_y = 0, u_x = ``top_value``, the driver)."""
+    def _rigid_core_supports(self, top_value, clamped: bool, anchor=None) -> list:
+        """The supports of a pinned plate: pinned unused dofs, the reacted edge (tag REACTED:
+        u_x = 0, ``clamped`` also u_y), the rigid cores ``core_cells`` (u_x = ``top_value``,
+        the driver); on the half model symmetry (u_y = 0 on y = 0, both bodies) and the cores'
+        u_y = 0, on the full model (``self.full``) the cores' u_y = ``top_x`` and the plate's
+        u_y held at the ``anchor`` dofs (a rollers edge's point on the axis; None: none)."""
         zero = C.ScalarType(0.0)
         bcs = [fem.dirichletbc(zero, self.unused[c], self.sub(c)) for c in range(4)]
-        bcs += [fem.dirichletbc(zero, self._facet_dofs(SYMMETRY, c), self.sub(c)) for c in (1, 3)]
+        if not self.full:
+            bcs += [fem.dirichletbc(zero, self._facet_dofs(SYMMETRY, c), self.sub(c))
+                    for c in (1, 3)]
         held = (2, 3) if clamped else (2,)
         bcs += [fem.dirichletbc(zero, self._facet_dofs(REACTED, c), self.sub(c)) for c in held]
-        bcs.append(fem.dirichletbc(zero, self._core_dofs(1), self.sub(1)))
+        if anchor is not None:
+            bcs.append(fem.dirichletbc(zero, anchor, self.sub(3)))
+        bcs.append(fem.dirichletbc(self.top_x if self.full else zero, self._core_dofs(1),
+                                   self.sub(1)))
         bcs.append(fem.dirichletbc(top_value, self.top_dofs, self.sub(0)))
         return bcs
 

@@ -97,7 +97,8 @@ def _evaluate(model: Model, f, points: np.ndarray, prefer_block: bool = True) ->
 
 def facet_zones(model: Model, forms: NitscheForms, dS, centre, radius: float) -> dict:
     """Per facet of the hole of ``radius`` about ``centre`` (x, y) (by increasing angle about
-    it): its angles (degrees) and the fractions of its quadrature weight in each zone of
+    it): its angles (degrees, ``theta_lo`` in (-180, 180], ``theta_hi - theta_lo`` its span)
+    and the fractions of its quadrature weight in each zone of
     ``forms.zones``, from the zone integrals over the interface measure ``dS`` (that hole's
     facets) tested with a DG0 function on the facet's plate cell (gathered over the ranks)."""
     msh = model.msh
@@ -124,7 +125,11 @@ def facet_zones(model: Model, forms: NitscheForms, dS, centre, radius: float) ->
     xy = msh.geometry.x[:, :2][C.geometry_dofmap(msh)[on]] - np.asarray(centre, float)
     on_circle = np.abs(np.hypot(xy[..., 0], xy[..., 1]) - R) <= 1e-9 * R
     angles = np.arctan2(xy[..., 1], xy[..., 0])[on_circle].reshape(len(on), 2)
-    cols = [np.sort(angles, axis=1).T]
+    angles = np.sort(angles, axis=1)
+    # a facet across theta = pi (a full circle) runs from its upper end to its lower + 2 pi
+    across = angles[:, 1] - angles[:, 0] > np.pi
+    angles[across] = np.column_stack([angles[across, 1], angles[across, 0] + 2 * np.pi])
+    cols = [angles.T]
     for name in ("contact", "stick", "slip"):
         zone = forms.zones[name]
         cols.append(per_cell(zone)[on] / length[on] if zone is not None

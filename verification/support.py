@@ -4,7 +4,8 @@
 missing, every case the Nitsche solver does not model. Anything it does not know is refused
 by default: a scene not in :data:`verification.scenes.SCENES` (the punch, the pin, the open
 hole, the two-pin row), a load that is not one
-:class:`hybrid.Load` or (punch only) a history of :class:`hybrid.LoadStep`, and any field of the case or of its geometry, load
+:class:`hybrid.Load` or a history of :class:`hybrid.LoadStep` of the kinds listed below (punch
+and pin), and any field of the case or of its geometry, load
 or profile that this module does not list, unless it still has its default value. A new
 hybrid feature therefore fails here at once until the solver and this list learn it.
 
@@ -21,11 +22,14 @@ and force control, mu = 0 or finite Coulomb friction, rollers or a clamped react
 bypass stress (``case.bypass``, tension or compression) applied in proportion to the bearing
 load of the single Load (hybrid's proportional path), or first, then held while the bearing
 load is applied (the history ``(LoadStep(0), LoadStep(s_b))`` under force control with one
-bypass target, not with an interference fit; every other pin history is refused), any
-Material of plate and pin (a :class:`hybrid.Laminate` plate is solved as its smeared plate,
-``case.plate``; verification has no ply strains) - on the half model only (a plate symmetric
-about the load axis, model "auto" or "half"; the full model of off-axis plates needs a rigid
-core free in y, which is not modelled). For the open hole (:func:`verification.solve_open_hole`):
+bypass target, not with an interference fit), any Material of plate and pin (a
+:class:`hybrid.Laminate` plate is solved as its smeared plate, ``case.plate``; verification
+has no ply strains); pin load histories of displacement-controlled steps (the rigid core's
+u_x = ``normal`` and u_y = ``tangential`` per step: bearing, transverse load, reversal,
+unloading), without bypass. The half model, and the full model (an off-axis plate, a
+transverse load, model "full"; the core's u_y a second channel) under displacement control
+only, without an interference fit or bypass: the core's y channel has no force control
+(every other pin history is refused). For the open hole (:func:`verification.solve_open_hole`):
 any plate Material (a Laminate as its smeared plate), size and bypass, on the quarter or the
 full model as hybrid chooses (``case.full_model``). For the two-pin row (:func:`verification.solve_two_pin`): any radius, pitch, clearances,
 plate size and core, a single Load under displacement or force control, each pin's mu = 0 or
@@ -167,19 +171,42 @@ def _bypass_first(case) -> bool:
             and targets[0] == targets[1] != 0.0)
 
 
+def _displacement_history(case) -> bool:
+    """Whether a pin case's load is a history of displacement-controlled
+    :class:`hybrid.LoadStep` (the core's u_x and u_y per step)."""
+    load = case.load
+    return (type(load) is tuple
+            and all(type(s) is hybrid.LoadStep and s.control is hybrid.Control.DISPLACEMENT
+                    for s in load))
+
+
 def _pin_missing(case) -> list[str]:
     if _bypass_first(case):
         missing = _fields_missing(case, "PinCase", ("plate", "pin"))
         if case.clearance < 0.0:
             missing.append(f"bypass first with an interference fit (clearance {case.clearance!r})")
+    elif _displacement_history(case):
+        missing = _fields_missing(case, "PinCase", ("plate", "pin"))
+        missing += [f"load step {i}: {m}" for i, st in enumerate(case.load, 1)
+                    for m in _unknown_fields(st, "LoadStep", "step")]
+        if any(case.bypass_targets):
+            missing.append(f"a bypass in a load history (bypass {case.bypass!r}; only bypass "
+                           "first, then the bearing force, is modelled)")
     else:
         missing = _common_missing(case, "PinCase", ("plate", "pin"))
     if _value(getattr(case, "model", None)) not in _MODELS:
         missing.append(f"model {_value(case.model)!r}")
     elif case.full_model:
-        missing.append("the full pin model (an off-axis plate, a transverse load or model "
-                       f"'full'; here plate angle {case.plate.angle} deg, model "
-                       f"{_value(case.model)!r}): only the half model is modelled")
+        if any(st.control is hybrid.Control.FORCE for st in case.history):
+            missing.append("force control on the full pin model (an off-axis plate, a "
+                           f"transverse load or model 'full'; here plate angle "
+                           f"{case.plate.angle} deg, model {_value(case.model)!r}): the core's "
+                           "y channel is displacement driven only")
+        if case.clearance < 0.0:
+            missing.append(f"an interference fit on the full pin model (clearance "
+                           f"{case.clearance!r})")
+        if any(case.bypass_targets):
+            missing.append(f"a bypass on the full pin model (bypass {case.bypass!r})")
     if math.isinf(case.mu):
         missing.append("a bonded pin (mu = inf)")
     if _value(getattr(case, "reacted_edge", None)) not in _EDGES:

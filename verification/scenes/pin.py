@@ -1,13 +1,13 @@
 """:func:`solve_pin`: a :class:`hybrid.PinCase` (the pin-loaded hole) through the Nitsche model.
 
-The model (:class:`PinModel`): the shared-interface triangle mesh of
-:mod:`verification.scenes.pin_meshing` (hybrid's nodes; pin and plate share the hole circle, the
-clearance enters as the initial gap g0), the two-body field ``(u_pin, u_plate)`` of
-:class:`verification.model.Model` with the pin as its "punch" and the plate as its "block",
-and the radial normal ``n = -e_r`` (the plate's outward normal on the hole, into the pin),
-tangent ``t = e_theta``. The Nitsche forms, friction and the load path are the punch's
-(:mod:`verification.forms`, :mod:`verification.nonlinear`): the gap ``g0 + [u]_n`` with
-``[u]_n = n.(u_pin - u_plate)`` is hybrid's linearised gap. The Nitsche cell size h is the
+The model (:class:`PinModel`): verification's own triangle mesh of
+:mod:`verification.scenes.pin_meshing` (pin and plate share the hole circle, the clearance
+enters as the initial gap g0, :func:`~verification.scenes.pin_meshing.pin_gap`), the two-body
+field ``(u_pin, u_plate)`` of :class:`verification.model.Model` with the pin as its "punch" and
+the plate as its "block", and the radial normal ``n = -e_r`` (the plate's outward normal on the
+hole, into the pin), tangent ``t = e_theta``. The Nitsche forms, friction and the load path are
+the punch's (:mod:`verification.forms`, :mod:`verification.nonlinear`): the gap ``g0 + [u]_n``
+with ``[u]_n = n.(u_pin - u_plate)`` is hybrid's linearised gap. The Nitsche cell size h is the
 radial extent of a cell; the moduli are maximized over the normals of the hole.
 
 Supports, as hybrid's half model: ``u_y = 0`` on y = 0 (both bodies), the reacted edge
@@ -40,8 +40,16 @@ it without load; a reaction left where the bypass closes the hole's far side on 
 released to zero under force control), then the bearing load from there as above
 (:meth:`verification.nonlinear.PathSolver.run_traction_first`).
 
-The full model (off-axis plates, transverse loads) and other load histories are not modelled
-(:func:`verification.check_supported` refuses them).
+The full model (``case.full_model``: an off-axis plate, a transverse load or model "full";
+the mesh both halves, :mod:`verification.scenes.pin_meshing`): no symmetry line; the core's
+u_y is a second driven channel (the model's ``top_x``), rollers hold the plate's u_y at the
+reacted edge's point on the axis (hybrid's anchor), a clamped edge all of it. A history of
+displacement-controlled :class:`hybrid.LoadStep` (the core's u_x = ``normal``, u_y =
+``tangential``; half or full model) is followed step by step from the last converged state
+(:meth:`verification.nonlinear.PathSolver.follow`: the slip increment of each sub-step from
+the one before), the state at the end of each step in ``result.steps``. Force control of the
+full model (the core's y channel), bypass in a history and an interference fit on the full
+model are refused (:func:`verification.check_supported`).
 """
 from __future__ import annotations
 
@@ -67,8 +75,8 @@ from ..options import NitscheOptions
 from ..readoff import facet_midpoint_stress, facet_zones, stress_field
 from ..support import check_supported
 from ..tags import FREE, INTERFACE, REACTED, SYMMETRY
-from .pin_meshing import build_pin_grid
-from .pin_result import PinVerificationResult
+from .pin_meshing import build_pin_grid, pin_gap
+from .pin_result import PinStepState, PinVerificationResult
 
 __all__ = ["PinModel", "solve_pin"]
 
@@ -77,9 +85,10 @@ _NORMAL_SAMPLES = 181
 
 
 class PinModel(Model):
-    """Mesh, tags, spaces, materials and supports of a pin case on the half model.
+    """Mesh, tags, spaces, materials and supports of a pin case on the half or the full model
+    (``full``; then ``top_x`` is the core's u_y, the second channel).
 
-    ``grid``: the :class:`~verification.scenes.pin_meshing.PinGrid`; ``core_cells``: the local
+    ``grid``: the :class:`~verification.hole_meshing.PinnedPlateGrid`; ``core_cells``: the local
     cells of the rigid core; ``top``: the core displacement u_x (a Constant, > 0 pushing),
     the driver (``top_dofs``: the core's u_x dofs); ``traction``: the bypass stress (a
     Constant, tension > 0) of a case with bypass, the traction ``(traction, 0)`` on the
@@ -88,10 +97,10 @@ class PinModel(Model):
 
     def __init__(self, case: PinCase, level: int, degree: int, comm):
         self.case = case
-        self.full = False
+        self.full = case.full_model
         self.comm = comm
         t0 = time.perf_counter()
-        grid = build_pin_grid(case, level)
+        grid = build_pin_grid(case, level, self.full)
         self.grid = grid
         R, L = case.radius, case.length
         tol = 1e-10 * max(case.width, case.edge_distance, L)
@@ -102,11 +111,16 @@ class PinModel(Model):
 
         e = case.edge_distance
         markers = {INTERFACE: lambda x: np.abs(radius(x) - R) <= tol,
-                   SYMMETRY: lambda x: np.abs(x[1]) <= tol,
                    REACTED: lambda x: np.abs(x[0] + L) <= tol,
                    FREE: lambda x: np.abs(x[0] - e) <= tol}
+        if not self.full:
+            markers[SYMMETRY] = lambda x: np.abs(x[1]) <= tol
         self._mesh(grid.cells, grid.nodes, False, lambda x: radius(x) >= R - tol, markers)
         msh = self.msh
+        if self.full:
+            self.top_x = fem.Constant(msh, C.ScalarType(0.0))
+            self._anchor = dmesh.locate_entities(msh, 0, lambda x: (np.abs(x[0] + L) <= tol)
+                                                 & (np.abs(x[1]) <= tol))
         if any(case.bypass_targets):
             self.traction = fem.Constant(msh, C.ScalarType(0.0))
             self._front = dmesh.locate_entities(msh, 0, lambda x: (np.abs(x[0] - R) <= tol)
@@ -126,8 +140,8 @@ class PinModel(Model):
                          np.column_stack([np.cos(th), np.sin(th)]))
 
     def initial_gap(self, x: np.ndarray) -> np.ndarray:
-        """g0 at interface points x (3, n): the clearance gap of hybrid's pairs."""
-        return self.grid.initial_gap(x)
+        """g0 at interface points x (3, n): the clearance gap along the hole's ray."""
+        return pin_gap(self.case.radius, self.case.clearance, np.arctan2(x[1], x[0]))
 
     def load_work(self, v):
         """The bypass traction's virtual work on v: ``traction * v_plate,x`` over the free
@@ -150,9 +164,17 @@ class PinModel(Model):
     def _driver_dofs(self) -> np.ndarray:
         return self._core_dofs(0)
 
+    def _driver_x_dofs(self) -> np.ndarray:
+        """The full model's second channel: the core's u_y dofs (``top_x`` is its u_y)."""
+        return self._core_dofs(1)
+
     def _supports(self, top_value) -> list:
-        return self._rigid_core_supports(top_value,
-                                         self.case.reacted_edge is ReactedEdge.CLAMPED)
+        clamped = self.case.reacted_edge is ReactedEdge.CLAMPED
+        anchor = None
+        if self.full and not clamped:
+            # rollers on the full model: the plate's u_y held at the edge's point on the axis
+            anchor = fem.locate_dofs_topological(self.sub(3), 0, self._anchor)
+        return self._rigid_core_supports(top_value, clamped, anchor)
 
 
 def solve_pin(case: PinCase, options: NitscheOptions | dict | None = None, *, level: int = 1,
@@ -160,8 +182,9 @@ def solve_pin(case: PinCase, options: NitscheOptions | dict | None = None, *, le
     """Solve the pin case ``case`` with dolfinx (Nitsche contact; see the module docstring).
 
     ``options``: :class:`~verification.NitscheOptions` (or a dict of its fields), updated by
-    keyword ``changes``; ``level``: hybrid's mesh level of the pin mesh (its nodes; 0 .. 6),
-    independent of ``case.mesh``. Unsupported cases raise
+    keyword ``changes``; ``level``: the mesh level of :mod:`verification.scenes.pin_meshing`
+    (0 .. 4; ``48 * 2**level`` facets on the half hole, as hybrid's level), independent of
+    ``case.mesh``. Unsupported cases raise
     :class:`~verification.UnsupportedCase` at once; a load path that does not converge,
     :class:`~verification.NitscheConvergenceError`. Collective over ``comm`` (default
     COMM_WORLD); the result is the same on every rank.
@@ -173,7 +196,7 @@ def solve_pin(case: PinCase, options: NitscheOptions | dict | None = None, *, le
     if opts.mixed:
         raise UnsupportedCase(["the mixed formulation on the pin scene"],
                               what=f"case {case.name or case.key()}")
-    level = integer("mesh level", level, 0, 6)
+    level = integer("mesh level", level, 0, 4)
     with quiet_jit():
         res = _solve(case, opts, level, MPI.COMM_WORLD if comm is None else comm)
     res.options["options_key"] = pin_options_key(opts, level)
@@ -189,34 +212,62 @@ def pin_options_key(opts: NitscheOptions, level: int) -> str:
 def _solve(case: PinCase, opts: NitscheOptions, level: int, comm) -> PinVerificationResult:
     t_start = time.perf_counter()
     law = contact_law(case.mu, False)
-    # one Load, or bypass first: (LoadStep(0), LoadStep(s_b)) with the bypass held (support.py)
-    bypass_first = len(case.history) == 2
-    load = case.history[-1]
-    force_control = load.control is Control.FORCE
+    # one Load; bypass first: (LoadStep(0), LoadStep(s_b)) with the bypass held; or a history
+    # of displacement-controlled steps (support.py)
+    bypass_first = any(case.bypass_targets) and len(case.history) == 2
+    first, *later = case.history[-1:] if bypass_first else case.history
+    force_control = first.control is Control.FORCE
     model = PinModel(case, level, opts.degree, comm)
     t_setup0 = time.perf_counter()
     forms = NitscheForms(model, opts, law, force_control)
     R = case.radius
     if force_control:
-        target = load.normal * R           # P / 2 on the half model
+        target = first.normal * R           # P / 2 on the half model
         trial = target / (model.Eb + model.Ep)
     else:
-        target, trial = None, load.normal
-    # the path solver drives ``top = -delta * load factor``; the core moves along +x
+        target, trial = None, first.normal
+    # the path solver drives ``top = -delta * load factor``; the core moves along +x (and on
+    # the full model ``top_x``, its u_y, along +y)
     path = PathSolver(model, forms, opts, case.clearance > 0.0, -trial, target,
                       f"verification pin {case.name or case.key()}",
+                      u_x=first.tangential if model.full else 0.0,
                       traction=case.bypass_targets[0])
     t_setup = time.perf_counter() - t_setup0
-    fit = {}
+    fit, steps = {}, []
 
     def installed() -> None:
         fit["pressure"] = _mean_pressure(model, forms)
 
-    t_solve = path.solve(installed=installed if case.clearance < 0.0 else None,
+    def record() -> None:
+        steps.append(_step_state(model, forms, opts))
+
+    t_solve = path.solve([(False, st.normal, st.tangential) for st in later], record,
+                         installed=installed if case.clearance < 0.0 else None,
                          traction_first=bypass_first)
     return _result(model, forms, path, opts, level, {
         "time_mesh": model.t_mesh, "time_setup": t_setup, "time_solve": t_solve}, t_start,
-        fit.get("pressure"))
+        fit.get("pressure"), tuple(steps))
+
+
+def _hole_stress(model: PinModel, forms: NitscheForms, opts: NitscheOptions):
+    """(stress field, stress_at, facet-midpoint angles (radians, (-pi, pi]), polar stresses
+    (f, 3) ``[sigma_rr, sigma_tt, tau_rt]`` in stress units) of the current state."""
+    sigma, stress_at = stress_field(model, forms.stress, opts.degree)
+    th, polar = facet_midpoint_stress(stress_at, model.grid.hole_facets(0))
+    return sigma, stress_at, th, polar
+
+
+def _step_state(model: PinModel, forms: NitscheForms, opts: NitscheOptions) -> PinStepState:
+    """The state at the end of a load step (collective)."""
+    def total(form) -> float:
+        return model.comm.allreduce(float(fem.assemble_scalar(form)), op=MPI.SUM)
+
+    *_, th, polar = _hole_stress(model, forms, opts)
+    full = model.full
+    return PinStepState(
+        theta=np.degrees(th), sigma_rr=polar[:, 0], sigma_tt=polar[:, 1], tau_rt=polar[:, 2],
+        core_u=(float(model.top.value), float(model.top_x.value) if full else 0.0),
+        core_force=(total(forms.exact.reaction), total(forms.reaction_x) if full else 0.0))
 
 
 def _mean_pressure(model: PinModel, forms: NitscheForms) -> float:
@@ -229,8 +280,8 @@ def _mean_pressure(model: PinModel, forms: NitscheForms) -> float:
 
 
 def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: NitscheOptions,
-            level: int, times: dict, t_start: float,
-            fit_pressure: float | None) -> PinVerificationResult:
+            level: int, times: dict, t_start: float, fit_pressure: float | None,
+            steps: tuple) -> PinVerificationResult:
     t_post0 = time.perf_counter()
     comm, law, case = model.comm, forms.law, model.case
 
@@ -242,18 +293,17 @@ def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: Nitsch
     traction_x = forms.lam_n * n[0] + (forms.lam_t * t[0] if forms.lam_t is not None else 0.0)
     contact_force = total(fem.form(traction_x * forms.dS_contact))
     R = case.radius
-    bearing = reaction / R
+    share = 1.0 if model.full else 0.5           # of the joint's load P = 2 R sigma_b
+    bearing = reaction / (2.0 * R * share)
     facets = facet_zones(model, forms, forms.dS_contact, (0.0, 0.0), case.radius)
     span = facets["theta_hi"] - facets["theta_lo"]
 
     def measure(name: str) -> float:
-        return float(np.sum(facets[name] * span))
+        # the full model's zones are both halves of the arc
+        return float(np.sum(facets[name] * span)) * (0.5 if model.full else 1.0)
 
     frictionless = law is Law.FRICTIONLESS
-    sigma, stress_at = stress_field(model, forms.stress, opts.degree)
-
-    nodes = model.grid.nodes[model.grid.hole]
-    th, polar = facet_midpoint_stress(stress_at, np.stack([nodes[:-1], nodes[1:]], axis=1))
+    sigma, stress_at, th, polar = _hole_stress(model, forms, opts)
     polar = polar / bearing
     hole = HoleDistribution(np.degrees(th), polar[:, 0], polar[:, 2], polar[:, 1])
     t_post = time.perf_counter() - t_post0
@@ -261,12 +311,13 @@ def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: Nitsch
     ndofs, free = model.count_free_dofs()
     stats = {
         "dofs": ndofs, "free_dofs": free, "cells": int(model.num_cells_global),
-        "h_min": model.grid.h_min, "hole_facets": int(len(model.grid.theta) - 1),
+        "h_min": model.grid.h_min, "hole_facets": len(th),
         "nitsche_modulus": {"plate": model.Eb, "pin": model.Ep},
         **path.statistics(), "mpi_size": comm.size,
         **times, "time_post": t_post, "time_total": time.perf_counter() - t_start,
     }
-    options = {**opts.to_dict(), "level": level, "law": law.value, "model": "half",
+    options = {**opts.to_dict(), "level": level, "law": law.value,
+               "model": "full" if model.full else "half",
                "steps_nominal": path.nominal,
                "quadrature_degree": opts.interface_quadrature_degree,
                "dolfinx": ".".join(map(str, C.DOLFINX_VERSION))}
@@ -278,6 +329,6 @@ def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: Nitsch
         hole=hole, facets=facets, core_displacement=float(model.top.value), stats=stats,
         options=options, fit_pressure=fit_pressure,
         bypass_stress=float(model.traction.value) if model.traction is not None else 0.0,
-        _stress_at=stress_at)
+        steps=steps, _stress_at=stress_at)
     res._fields = {"model": model, "forms": forms, "sigma": sigma}
     return res

@@ -13,20 +13,44 @@ from hybrid.scenes.pin import HoleDistribution
 
 from ..result import FieldResult
 
-__all__ = ["PinVerificationResult"]
+__all__ = ["PinStepState", "PinVerificationResult"]
+
+
+@dataclass(frozen=True, eq=False)
+class PinStepState:
+    """The state at the end of one load step of the path: the plate's hole-edge stresses at
+    the hole facets' midpoints (``theta``: degrees in (-180, 180], in the facets' order
+    counter-clockwise from theta = 0, as :class:`hybrid.PinResult`'s; ``sigma_rr``,
+    ``sigma_tt``, ``tau_rt``: stress units, tension positive, not normalised), the rigid
+    core's displacement ``core_u`` (u_x, u_y; length) and the force ``core_force`` (F_x, F_y)
+    the core exerts on the pin, on the modelled part per unit thickness (u_y, F_y = 0 on the
+    half model)."""
+
+    theta: np.ndarray
+    sigma_rr: np.ndarray
+    sigma_tt: np.ndarray
+    tau_rt: np.ndarray
+    core_u: tuple
+    core_force: tuple
+
+    def to_dict(self) -> dict:
+        return jsonable({"theta": self.theta, "sigma_rr": self.sigma_rr,
+                         "sigma_tt": self.sigma_tt, "tau_rt": self.tau_rt,
+                         "core_u": self.core_u, "core_force": self.core_force})
 
 
 @dataclass(eq=False)
 class PinVerificationResult(FieldResult):
     """A converged displacement-based (Nitsche contact) solution of a :class:`hybrid.PinCase`
-    on the half model, in the terms of :class:`hybrid.PinResult` where they exist.
+    on the half or the full model (``options["model"]``), in the terms of
+    :class:`hybrid.PinResult` where they exist.
 
     Identical on every MPI rank. Angles in degrees from the bearing direction +x;
     stresses tension positive.
 
     ``bearing_stress``: P / (2 R) with P the pin load of the whole joint (twice the half
-        model's ``reaction``).
-    ``reaction``: the force the rigid core exerts on the pin along +x on the half model (the
+        model's ``reaction``, the full model's).
+    ``reaction``: the force the rigid core exerts on the pin along +x on the modelled part (the
         assembled residual at the core's u_x dofs; > 0 pushing).
     ``contact_force``: the x-force the pin exerts on the plate, the integral of the plate's
         Nitsche traction ``lam_n n + lam_t t`` over the hole (equals ``reaction`` at
@@ -39,9 +63,10 @@ class PinVerificationResult(FieldResult):
         oscillates from node to node by up to ~10 % at a stress concentration); a linear
         triangle's stress is constant.
     ``contact_half_angle``, ``stick_angle``, ``slip_angle``: the angular measure of the
-        contact, stick and slip sets of the interface quadrature points (``stick_angle`` and
-        ``slip_angle`` NaN when frictionless); with a contact arc ``[0, a]`` and a stick zone
-        round theta = 0 they are its half angle and the stick / slip arc lengths.
+        contact, stick and slip sets of the interface quadrature points (half of it on the full
+        model; ``stick_angle`` and ``slip_angle`` NaN when frictionless); with a contact arc
+        ``[-a, a]`` and a stick zone round theta = 0 they are its half angle and the stick /
+        slip arc lengths on either side.
     ``facets``: per hole facet by increasing angle, ``theta_lo``, ``theta_hi`` and the
         fractions ``contact``, ``stick``, ``slip`` of its quadrature weight in each zone (the
         arcs, e.g. to check that they are contiguous).
@@ -52,6 +77,8 @@ class PinVerificationResult(FieldResult):
         None otherwise.
     ``bypass_stress``: the far-field (bypass) stress at the end of the path (stress units,
         tension > 0; 0 without bypass), as :attr:`hybrid.PinResult.bypass_stress`.
+    ``steps``: :class:`PinStepState` at the end of every load step of the case's history
+        (the bypass-first history: of its bearing step only).
     """
 
     case: PinCase
@@ -68,6 +95,7 @@ class PinVerificationResult(FieldResult):
     options: dict
     fit_pressure: Optional[float] = None
     bypass_stress: float = 0.0
+    steps: tuple = ()
     _stress_at: Optional[Callable[[np.ndarray], np.ndarray]] = field(default=None, repr=False)
 
     DESCRIPTION = {
@@ -97,5 +125,6 @@ class PinVerificationResult(FieldResult):
             "facets": {k: np.asarray(v).tolist() for k, v in self.facets.items()},
             "core_displacement": self.core_displacement, "fit_pressure": self.fit_pressure,
             "bypass_stress": self.bypass_stress,
+            "steps": [st.to_dict() for st in self.steps],
             "stats": self.stats,
         })
