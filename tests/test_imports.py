@@ -105,7 +105,7 @@ def test_no_verification_scene_imports_another_and_the_generic_layer_imports_non
                 for m in scene}
     assert {m: d for m, d in crossing.items() if d} == {}
     generic = _generic(graph, "verification")
-    assert {"model", "forms", "nonlinear", "readoff", "tags", "result", "support"} <= {
+    assert {"model", "forms", "nonlinear", "readoff", "tags", "result", "support", "hole_meshing"} <= {
         g.removeprefix("verification.") for g in generic}
     assert {g: sorted(graph[g] & set(scene)) for g in generic} == {g: [] for g in generic}
 

@@ -263,7 +263,7 @@ def _two_pin(args) -> int:
 #: each registered scene's sub-command: its arguments and its run (by scene name)
 _ARGUMENTS = {
     "punch": _punch_arguments,
-    "pin": _plate_arguments("pin", 1, 1, "mesh level (hybrid's pin mesh nodes)",
+    "pin": _plate_arguments("pin", 1, 1, "mesh level (48 * 2**level facets per half hole)",
                             (("--mu", "override the friction coefficient"),
                              ("--clearance", "override the radial clearance"))),
     "open_hole": _plate_arguments("open-hole", 2, 1,
