@@ -227,6 +227,9 @@ def _verification_model(name: str, case):
     if name == "open_hole":
         from verification.scenes.open_hole import OpenHoleModel
         return OpenHoleModel(case, 0, 1, MPI.COMM_WORLD)
+    if name == "pin":
+        from verification.scenes.pin import PinModel
+        return PinModel(case, 0, 1, MPI.COMM_WORLD)
     from verification.scenes.two_pin import TwoPinModel
     return TwoPinModel(case, 0, 1, MPI.COMM_WORLD)
 
@@ -241,9 +244,10 @@ def _vertex_coordinates(msh) -> np.ndarray:
     return xy
 
 
-#: verification's scenes with its own mesh read from the description (not the pin: being rewritten)
-VERIFIED = [pytest.param(name, case, id=f"{name}-{label}") for name in ("punch", "open_hole", "two_pin")
-            for label, case in variants(name)
+#: verification's scenes, each on its own mesh tagged from the description; the pins fill their
+#: holes there (the clearance is the initial gap), so no pin surface is tagged
+VERIFIED = [pytest.param(name, case, id=f"{name}-{label}")
+            for name in ("punch", "pin", "open_hole", "two_pin") for label, case in variants(name)
             if name != "two_pin" or not case.full_model]      # verification's two-pin: half model
 
 
@@ -276,6 +280,31 @@ def test_verification_two_pin_channels_are_the_description_s():
                                     plate=hybrid.Material.isotropic(10.0, 0.3, "stress"))
     res = solve_two_pin(case, level=0)
     assert list(res.channels) == hybrid.describe(case).channel_names
+
+
+@pytest.mark.dolfinx
+@pytest.mark.parametrize("model", ["half", "full"])
+def test_verification_pin_channels_are_the_description_s(model):
+    from verification.scenes.pin import solve_pin
+    # a bypass on the half model only (verification's full pin model refuses it)
+    bypass = 0.015 if model == "half" else 0.0
+    case = example("pin").with_(model=model, clearance=0.0, mu=0.0,
+                                load=hybrid.Load(Control.DISPLACEMENT, 1e-3), bypass=bypass,
+                                plate=hybrid.Material.isotropic(10.0, 0.3, "stress"))
+    res = solve_pin(case, level=0)
+    data = res.to_dict()["channels"]
+    assert list(data) == hybrid.describe(case).channel_names
+    # the driven core: its displacement is the prescribed one, its force the core's reaction
+    # on the modelled part (the same numbers as the result's own fields)
+    assert data["pin_x"] == {"u": res.core_displacement, "F": res.reaction}
+    assert data["pin_x"]["u"] == pytest.approx(1e-3, rel=1e-12)   # prescribed, to round-off
+    if bypass:
+        assert data["bypass"] == {"p": res.bypass_stress}
+        assert res.bypass_stress == pytest.approx(bypass, rel=1e-12)
+    else:       # a symmetric case: the transverse force vanishes to the
+        # mesh's asymmetry (Delaunay splits cocircular points either way: ~1e-4 of F_x)
+        assert data["pin_y"]["u"] == 0.0
+        assert abs(data["pin_y"]["F"]) <= 1e-3 * abs(data["pin_x"]["F"])
 
 
 @pytest.mark.dolfinx

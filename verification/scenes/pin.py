@@ -61,7 +61,9 @@ from mpi4py import MPI
 from dolfinx import fem
 from dolfinx import mesh as dmesh
 
-from hybrid import Control, HoleDistribution, PinCase, ReactedEdge
+import hybrid
+from hybrid import Control, HoleDistribution, PinCase
+from hybrid.description import SupportKind
 from hybrid.output import options_key
 from hybrid.validate import integer
 
@@ -69,7 +71,7 @@ from .. import _compat as C
 from .._logging import quiet_jit
 from ..errors import UnsupportedCase
 from ..forms import Law, NitscheForms, contact_law
-from ..model import Model, split
+from ..model import Model, boundary_markers, split
 from ..nonlinear import PathSolver
 from ..options import NitscheOptions
 from ..readoff import facet_midpoint_stress, facet_zones, stress_field
@@ -105,23 +107,25 @@ class PinModel(Model):
         R, L = case.radius, case.length
         tol = 1e-10 * max(case.width, case.edge_distance, L)
         a = grid.core + tol
-
-        def radius(x):
-            return np.hypot(x[0], x[1])
-
-        e = case.edge_distance
-        markers = {INTERFACE: lambda x: np.abs(radius(x) - R) <= tol,
-                   REACTED: lambda x: np.abs(x[0] + L) <= tol,
-                   FREE: lambda x: np.abs(x[0] - e) <= tol}
+        # the described boundaries; the pin fills its hole here (the clearance is the gap g0),
+        # so the symmetry line is all of y = 0 and the pin has no surface of its own
+        self.description = desc = hybrid.describe(case)
+        self.boundary_tags = {"hole": INTERFACE, "reacted edge": REACTED, "free edge": FREE}
+        markers = boundary_markers(desc, {t: n for n, t in self.boundary_tags.items()}, tol)
         if not self.full:
             markers[SYMMETRY] = lambda x: np.abs(x[1]) <= tol
-        self._mesh(grid.cells, grid.nodes, False, lambda x: radius(x) >= R - tol, markers)
+        self._mesh(grid.cells, grid.nodes, False, lambda x: np.hypot(x[0], x[1]) >= R - tol,
+                   markers)
         msh = self.msh
+        edge = [s for s in desc.supports if s.site.part == "reacted edge"]
+        self.clamped = any(s.kind is SupportKind.FIXED for s in edge)
+        self._anchor = None
         if self.full:
             self.top_x = fem.Constant(msh, C.ScalarType(0.0))
-            self._anchor = dmesh.locate_entities(msh, 0, lambda x: (np.abs(x[0] + L) <= tol)
-                                                 & (np.abs(x[1]) <= tol))
-        if any(case.bypass_targets):
+            for p in (s.site.point for s in edge if s.site.point is not None):
+                self._anchor = dmesh.locate_entities(
+                    msh, 0, lambda x, p=p: np.hypot(x[0] - p[0], x[1] - p[1]) <= tol)
+        if desc.tractions:
             self.traction = fem.Constant(msh, C.ScalarType(0.0))
             self._front = dmesh.locate_entities(msh, 0, lambda x: (np.abs(x[0] - R) <= tol)
                                                 & (np.abs(x[1]) <= tol))
@@ -144,12 +148,15 @@ class PinModel(Model):
         return pin_gap(self.case.radius, self.case.clearance, np.arctan2(x[1], x[0]))
 
     def load_work(self, v):
-        """The bypass traction's virtual work on v: ``traction * v_plate,x`` over the free
-        edge (None without bypass)."""
+        """The described tractions' virtual work on v: ``traction * direction . v_plate`` over
+        their boundaries (the bypass on the free edge; None without bypass)."""
         if self.traction is None:
             return None
         ds = ufl.Measure("ds", domain=self.msh, subdomain_data=self.facet_tags)
-        return self.traction * split(v)[1][0] * ds(FREE)
+        vb = split(v)[1]
+        return sum(self.traction * sum(C.ScalarType(d) * vb[c] for c, d in enumerate(t.direction)
+                                       if d) * ds(self.boundary_tags[t.boundary])
+                   for t in self.description.tractions)
 
     def traction_follower(self, u) -> float:
         """The plate's u_x at the hole's front point (R, 0) in the field u (collective): the
@@ -169,12 +176,11 @@ class PinModel(Model):
         return self._core_dofs(1)
 
     def _supports(self, top_value) -> list:
-        clamped = self.case.reacted_edge is ReactedEdge.CLAMPED
-        anchor = None
-        if self.full and not clamped:
-            # rollers on the full model: the plate's u_y held at the edge's point on the axis
-            anchor = fem.locate_dofs_topological(self.sub(3), 0, self._anchor)
-        return self._rigid_core_supports(top_value, clamped, anchor)
+        # the described reacted edge: clamped (FIXED) or rollers (ROLLER_X; on the full model
+        # the plate's u_y held at the described point on the axis)
+        anchor = None if self._anchor is None else fem.locate_dofs_topological(
+            self.sub(3), 0, self._anchor)
+        return self._rigid_core_supports(top_value, self.clamped, anchor)
 
 
 def solve_pin(case: PinCase, options: NitscheOptions | dict | None = None, *, level: int = 1,
@@ -321,6 +327,12 @@ def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: Nitsch
                "steps_nominal": path.nominal,
                "quadrature_degree": opts.interface_quadrature_degree,
                "dolfinx": ".".join(map(str, C.DOLFINX_VERSION))}
+    core = {"pin_x": {"u": float(model.top.value), "F": reaction}}
+    if model.full:
+        core["pin_y"] = {"u": float(model.top_x.value), "F": total(forms.reaction_x)}
+    bypass = float(model.traction.value) if model.traction is not None else 0.0
+    channels = {name: core[name] if name in core else {"p": bypass}
+                for name in model.description.channel_names}
     res = PinVerificationResult(
         case=case, bearing_stress=bearing, reaction=reaction, contact_force=contact_force,
         contact_half_angle=measure("contact"),
@@ -328,7 +340,6 @@ def _result(model: PinModel, forms: NitscheForms, path: PathSolver, opts: Nitsch
         slip_angle=float("nan") if frictionless else measure("slip"),
         hole=hole, facets=facets, core_displacement=float(model.top.value), stats=stats,
         options=options, fit_pressure=fit_pressure,
-        bypass_stress=float(model.traction.value) if model.traction is not None else 0.0,
-        steps=steps, _stress_at=stress_at)
+        bypass_stress=bypass, steps=steps, channels=channels, _stress_at=stress_at)
     res._fields = {"model": model, "forms": forms, "sigma": sigma}
     return res

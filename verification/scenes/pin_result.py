@@ -79,6 +79,10 @@ class PinVerificationResult(FieldResult):
         tension > 0; 0 without bypass), as :attr:`hybrid.PinResult.bypass_stress`.
     ``steps``: :class:`PinStepState` at the end of every load step of the case's history
         (the bypass-first history: of its bearing step only).
+    ``channels``: the described load channels (:func:`hybrid.describe`) at the end of the path,
+        as :attr:`hybrid.PinResult.channels`: ``pin_x`` (and ``pin_y`` on the full model)
+        ``{"u": the core's displacement (length), "F": the force the core exerts on the pin on
+        the modelled part}``, ``bypass`` ``{"p": the far-field stress}`` with bypass.
     """
 
     case: PinCase
@@ -96,6 +100,7 @@ class PinVerificationResult(FieldResult):
     fit_pressure: Optional[float] = None
     bypass_stress: float = 0.0
     steps: tuple = ()
+    channels: dict = field(default_factory=dict)
     _stress_at: Optional[Callable[[np.ndarray], np.ndarray]] = field(default=None, repr=False)
 
     DESCRIPTION = {
@@ -126,5 +131,5 @@ class PinVerificationResult(FieldResult):
             "core_displacement": self.core_displacement, "fit_pressure": self.fit_pressure,
             "bypass_stress": self.bypass_stress,
             "steps": [st.to_dict() for st in self.steps],
-            "stats": self.stats,
+            "channels": self.channels, "stats": self.stats,
         })
