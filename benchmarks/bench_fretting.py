@@ -12,11 +12,7 @@ best of ``repeat`` runs of each and the phase split; the target is (b) < 3 (a).
 from __future__ import annotations
 
 import argparse
-import csv
-import os
-import platform
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
@@ -25,17 +21,10 @@ import hybrid  # noqa: E402
 from hybrid import LoadStep  # noqa: E402
 from studies.partial_slip import MU, cylinder_case  # noqa: E402
 
+from _common import provenance, timed, write_csv  # noqa: E402
+
 FIELDS = ("kind", "level", "cycles", "dofs", "pairs", "increments", "best_s", "runs_s",
           "contact_s", "factorization_s", "load_avg", "python", "date")
-
-
-def _time(case, repeat: int):
-    runs, res = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        res = hybrid.solve_punch(case)
-        runs.append(time.perf_counter() - t0)
-    return runs, res
 
 
 def main(argv=None) -> int:
@@ -53,23 +42,18 @@ def main(argv=None) -> int:
     hybrid.solve_punch(case.with_(load=[LoadStep(pav)], mesh={"level": 0}))   # imports, PETSc start-up
     rows = []
     for kind, c in (("monotonic", mono), ("fretting", cycles)):
-        runs, res = _time(c, args.repeat)
+        runs, res = timed(lambda: hybrid.solve_punch(c), args.repeat)
         st = res.stats
         rows.append({"kind": kind, "level": args.level, "cycles": args.cycles if kind == "fretting" else 0,
                      "dofs": st["dofs"], "pairs": st["pairs"], "increments": st["increments"],
                      "best_s": round(min(runs), 3), "runs_s": " ".join(f"{r:.3f}" for r in runs),
                      "contact_s": round(st["times"]["contact"], 3),
                      "factorization_s": round(st["times"]["factorization"], 3),
-                     "load_avg": f"{os.getloadavg()[0]:.2f}", "python": platform.python_version(),
-                     "date": time.strftime("%Y-%m-%d %H:%M")})
+                     **provenance()})
         print(rows[-1])
     ratio = rows[1]["best_s"] / rows[0]["best_s"]
     print(f"fretting / monotonic = {ratio:.2f} (target < 3)")
-    args.csv.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.csv, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=FIELDS)
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(args.csv, FIELDS, rows)
     return 0
 
 

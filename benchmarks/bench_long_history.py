@@ -13,17 +13,15 @@ target is 10 000 steps in at most 12x the time of 1 000.
 from __future__ import annotations
 
 import argparse
-import csv
-import os
-import platform
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import hybrid  # noqa: E402
 from hybrid import LoadStep  # noqa: E402
+
+from _common import provenance, timed, write_csv  # noqa: E402
 
 CASE = hybrid.paper_case("T2-07")
 P = 0.01
@@ -51,27 +49,18 @@ def main(argv=None) -> int:
     for kind in ("ramp", "fretting"):
         for n in args.steps:
             case = CASE.with_(load=history(kind, n))
-            runs = []
-            for _ in range(args.repeat):
-                t0 = time.perf_counter()
-                res = hybrid.solve_punch(case)
-                runs.append(time.perf_counter() - t0)
+            runs, res = timed(lambda: hybrid.solve_punch(case), args.repeat)
             st = res.stats
             rows.append({"history": kind, "steps": n, "increments": st["increments"],
                          "best_s": round(min(runs), 3), "runs_s": " ".join(f"{r:.3f}" for r in runs),
                          "time_total_s": round(st["time_total"], 3),
                          "phases": " ".join(f"{k}={v:.3f}" for k, v in st["times"].items()),
-                         "load_avg": f"{os.getloadavg()[0]:.2f}", "python": platform.python_version(),
-                         "date": time.strftime("%Y-%m-%d %H:%M")})
+                         **provenance()})
             print(rows[-1])
         a, b = rows[-len(args.steps)], rows[-1]
         print(f"{kind}: {b['steps']} / {a['steps']} steps: {b['best_s'] / a['best_s']:.2f}x the "
               f"time (target <= {1.2 * b['steps'] / a['steps']:.0f}x)")
-    args.csv.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.csv, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=FIELDS)
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(args.csv, FIELDS, rows)
     return 0
 
 
