@@ -26,6 +26,7 @@ import ctypes
 import itertools
 from enum import Enum
 from functools import lru_cache
+from typing import Mapping
 
 import numpy as np
 import scipy.linalg as sla
@@ -194,7 +195,11 @@ def _staircase_flexibility(SK: np.ndarray, W: sp.csr_matrix) -> np.ndarray:
 class _Mumps(_Factorization):
     backend = Backend.MUMPS
 
-    def __init__(self, K: sp.spmatrix, schur_dofs=None, ordering: int = MUMPS_ORDERING):
+    def __init__(self, K: sp.spmatrix, schur_dofs=None, ordering: int = MUMPS_ORDERING,
+                 controls: Mapping[str, float] | None = None):
+        """``controls``: extra MUMPS settings by their PETSc names without the prefix,
+        e.g. ``{"mat_mumps_icntl_35": 2, "mat_mumps_cntl_7": 1e-12}`` (block low-rank),
+        overriding the defaults of :meth:`_factor` (benchmarks/bench_factor_rate.py)."""
         PETSc = _mumps_schur.petsc()
         self._PETSc = PETSc
         K = sp.csr_matrix(K, dtype=float)
@@ -230,8 +235,11 @@ class _Mumps(_Factorization):
             self.schur_dofs = np.unique(np.asarray(schur_dofs, np.int64))
             if self.schur_dofs[0] < 0 or self.schur_dofs[-1] >= n:
                 raise ValueError(f"schur_dofs must lie in 0..{n - 1}")
-        self._ksp = self._factor(PETSc, self._A, prefix, ordering, self.schur_dofs)
+        self._ksp = self._factor(PETSc, self._A, prefix, ordering, self.schur_dofs,
+                                 controls or {})
         self._F = self._ksp.getPC().getFactorMatrix()
+        #: floating-point operations of the elimination, MUMPS RINFOG(3)
+        self.flops = float(self._F.getMumpsRinfog(3))
         nnz = int(self._F.getMumpsInfog(29))
         self.nnz = nnz if nnz >= 0 else -nnz * 10 ** 6   # MUMPS: < 0 means millions
         self.ordering = int(self._F.getMumpsInfog(7))
@@ -250,7 +258,7 @@ class _Mumps(_Factorization):
         return _staircase_flexibility(self._schur, sp.csr_matrix(W[:, self.schur_dofs]))
 
     @staticmethod
-    def _factor(PETSc, A, prefix: str, ordering: int, schur_dofs=None):
+    def _factor(PETSc, A, prefix: str, ordering: int, schur_dofs=None, controls=None):
         """KSP(preonly) + PC(Cholesky, MUMPS) set up (= factored), or LinAlgError."""
         # SYM=2 (symmetric, LDL^T): with SYM=1 (SPD) MUMPS ignores the null-pivot detection
         # and returns garbage for a floating structure; SYM=2 costs the same here.
@@ -261,7 +269,8 @@ class _Mumps(_Factorization):
         settings = {"mat_mumps_icntl_7": ordering,   # fill-reducing ordering
                     "mat_mumps_icntl_14": 50,        # workspace relaxation (%)
                     "mat_mumps_icntl_24": 1,         # null-pivot detection ...
-                    "mat_mumps_cntl_3": NULL_PIVOT}  # ... |pivot| <= CNTL(3) * ||K||
+                    "mat_mumps_cntl_3": NULL_PIVOT,  # ... |pivot| <= CNTL(3) * ||K||
+                    **(controls or {})}
         for attempt in range(3):
             for key, value in settings.items():
                 opts.setValue(prefix + key, value)
