@@ -200,6 +200,10 @@ class _Mumps(_Factorization):
         """``controls``: extra MUMPS settings by their PETSc names without the prefix,
         e.g. ``{"mat_mumps_icntl_35": 2, "mat_mumps_cntl_7": 1e-12}`` (block low-rank),
         overriding the defaults of :meth:`_factor` (benchmarks/bench_factor_rate.py)."""
+        for key in controls or {}:
+            if not key.startswith(("mat_mumps_icntl_", "mat_mumps_cntl_")):
+                raise ValueError(f"MUMPS controls are named mat_mumps_icntl_N or "
+                                 f"mat_mumps_cntl_N, got {key!r}")
         PETSc = _mumps_schur.petsc()
         self._PETSc = PETSc
         K = sp.csr_matrix(K, dtype=float)
