@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 from typing import Callable, Iterable, Mapping, Sequence
 
-__all__ = ["timed", "provenance", "write_csv", "fresh_runs"]
+__all__ = ["timed", "provenance", "write_csv", "read_csv", "fresh_runs"]
 
 
 def timed(fn: Callable[[], object], repeat: int) -> tuple[list[float], object]:
@@ -44,6 +44,20 @@ def write_csv(path: Path, fields: Sequence[str], rows: Iterable[Mapping]) -> Non
         w = csv.DictWriter(fh, fieldnames=list(fields))
         w.writeheader()
         w.writerows(rows)
+
+
+def read_csv(path: Path, numeric: Iterable[str] = ()) -> list[dict]:
+    """The rows of a CSV written by :func:`write_csv`, the ``numeric`` columns as floats
+    (empty cells as NaN) and ``level`` as int."""
+    numeric = set(numeric)
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        for k in numeric & r.keys():
+            r[k] = float(r[k]) if r[k] != "" else float("nan")
+        if "level" in r:
+            r["level"] = int(r["level"])
+    return rows
 
 
 def fresh_runs(script: Path, args: Sequence[str], repeat: int) -> list[dict]:

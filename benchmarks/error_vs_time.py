@@ -159,12 +159,23 @@ def _nonzero(t, e):
     return t[keep], e[keep]
 
 
-def time_at_error(rows, case, metric, fast="hybrid-ps4", slow="fenics-p1"):
+def _front(t, e):
+    """The points of (time, error) not beaten by a faster one (sorted by time): a
+    non-monotone ladder (e.g. a bracket's midpoint) interpolated by its best so far."""
+    order = np.argsort(t, kind="stable")
+    t, e = t[order], e[order]
+    keep = e <= np.minimum.accumulate(e)
+    return t[keep], e[keep]
+
+
+def time_at_error(rows, case, metric, fast="hybrid-ps4", slow="fenics-p1", min_points=2):
     """(error, time of ``fast``, time of ``slow``) at the smallest error both reach (log-log
-    interpolation of each method's error against time; a zero error, the reference itself,
-    left out), or None with < 2 ``slow`` points."""
-    (t_h, e_h), (t_f, e_f) = (_nonzero(*series(rows, case, m, metric)) for m in (fast, slow))
-    if len(e_f) < 2:
+    interpolation of each method's error against time along its front, :func:`_front`; a
+    zero error, the reference itself, left out), or None with fewer than ``min_points``
+    ``slow`` points. An error above all of a method's is given its fastest time."""
+    (t_h, e_h), (t_f, e_f) = (_front(*_nonzero(*series(rows, case, m, metric)))
+                              for m in (fast, slow))
+    if len(e_f) < min_points:
         return None
     target = max(e_f.min(), e_h.min())
     th = np.exp(np.interp(np.log(target), np.log(e_h[::-1]), np.log(t_h[::-1])))
@@ -183,9 +194,11 @@ def _plot(rows, path: Path) -> None:
 STYLES = {"hybrid-ps4": "o-", "hybrid-q4": "s--", "fenics-p1": "^-", "fenics-p2": "v-"}
 
 
-def plot_panels(rows, panels, path: Path) -> None:
+def plot_panels(rows, panels, path: Path, styles=None) -> None:
     """One log-log panel of relative error against wall time per ``(case, metric, title)``,
-    a line per method of :data:`STYLES` (zero errors left out)."""
+    a line per method of ``styles`` (``{method: (line style, legend label)}``; default
+    :data:`STYLES`, labelled by the method's name); zero errors left out."""
+    styles = styles or {m: (s, m) for m, s in STYLES.items()}
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -193,10 +206,10 @@ def plot_panels(rows, panels, path: Path) -> None:
     fig, axes = plt.subplots(1, len(panels), figsize=(4 * len(panels), 4),
                              constrained_layout=True)
     for ax, (case, metric, title) in zip(axes, panels):
-        for method, style in STYLES.items():
+        for method, (style, label) in styles.items():
             t, e = _nonzero(*series(rows, case, method, metric))
             if len(e):
-                ax.loglog(t, e, style, label=method)
+                ax.loglog(t, e, style, label=label)
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("wall time (s)")
         ax.set_ylabel("relative error")
