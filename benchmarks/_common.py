@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 from typing import Callable, Iterable, Mapping, Sequence
 
-__all__ = ["timed", "provenance", "write_csv", "read_csv", "fresh_runs"]
+__all__ = ["timed", "provenance", "write_csv", "read_csv", "fresh_runs", "best_fresh_run"]
 
 
 def timed(fn: Callable[[], object], repeat: int) -> tuple[list[float], object]:
@@ -74,3 +74,13 @@ def fresh_runs(script: Path, args: Sequence[str], repeat: int) -> list[dict]:
             raise RuntimeError(f"{script.name} {' '.join(args)} failed:\n{proc.stderr[-2000:]}")
         out.append(json.loads(proc.stdout.strip().splitlines()[-1]))
     return out
+
+
+def best_fresh_run(script: Path, args: Sequence[str], repeat: int) -> dict:
+    """The :func:`fresh_runs` result with the smallest ``time_s``, with ``runs_s`` (every
+    run's time) and ``load_avgs`` (every run's load average) in place of its ``load_avg``."""
+    runs = fresh_runs(script, args, repeat)
+    best = dict(min(runs, key=lambda r: r["time_s"]))
+    best.pop("load_avg")
+    return {**best, "runs_s": " ".join(f"{r['time_s']:.3f}" for r in runs),
+            "load_avgs": " ".join(r["load_avg"] for r in runs)}

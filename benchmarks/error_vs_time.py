@@ -183,6 +183,23 @@ def time_at_error(rows, case, metric, fast="hybrid-ps4", slow="fenics-p1", min_p
     return target, th, tf
 
 
+def print_ratios(rows, case, metrics, slows=("fenics-p1", "fenics-p2"), fast="hybrid-ps4"):
+    """Print, per metric and slow method, the time ratio at equal error of
+    :func:`time_at_error` (one slow point suffices); a ratio at an error above all of
+    ``fast``'s is a lower bound, marked ">=", with ``fast``'s largest error."""
+    for metric in metrics:
+        for slow in slows:
+            at = time_at_error(rows, case, metric, fast=fast, slow=slow, min_points=1)
+            if not at:
+                continue
+            target, th, tf = at
+            coarsest = max(r[metric] for r in rows if r["case"] == case and r["method"] == fast)
+            bound = target > coarsest
+            print(f"{metric}: at error {target:.3g}: {fast} {th:.3g} s, {slow} {tf:.3g} s, "
+                  f"ratio {'>= ' if bound else ''}{tf / th:.3g}"
+                  + (f" ({fast}'s coarsest level has {coarsest:.3g})" if bound else ""))
+
+
 def _plot(rows, path: Path) -> None:
     plot_panels(rows, [
         ("frictionless", "pressure_error", "frictionless: $\\sigma_y/\\sigma_{AV}$ vs analytic"),

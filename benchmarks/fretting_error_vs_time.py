@@ -42,8 +42,8 @@ from hybrid import Control, LoadStep  # noqa: E402
 from hybrid.theory.partial_slip import contact_modulus, fretting_energy, hertz_contact  # noqa: E402
 from studies import partial_slip as ps  # noqa: E402
 
-from _common import fresh_runs, provenance, read_csv, write_csv  # noqa: E402
-from error_vs_time import plot_panels, time_at_error  # noqa: E402
+from _common import best_fresh_run, provenance, read_csv, write_csv  # noqa: E402
+from error_vs_time import plot_panels, print_ratios  # noqa: E402
 
 CASE = "fretting"
 RATIO = 0.6
@@ -109,8 +109,8 @@ def solve(method: str, level: int, delta: float, amp: float) -> dict:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--hybrid-levels", type=int, nargs="+", default=[0, 1, 2, 3, 4])
-    ap.add_argument("--p1-levels", type=int, nargs="+", default=[0, 1, 2])
-    ap.add_argument("--p2-levels", type=int, nargs="+", default=[0, 1])
+    ap.add_argument("--p1-levels", type=int, nargs="*", default=[0, 1, 2])
+    ap.add_argument("--p2-levels", type=int, nargs="*", default=[0, 1])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--fenics-repeat", type=int, default=1)
     ap.add_argument("--out", type=Path, default=Path(__file__).with_name("results"))
@@ -132,14 +132,11 @@ def main(argv=None) -> None:
     rows = []
     for method, levels in zip(METHODS, (args.hybrid_levels, args.p1_levels, args.p2_levels)):
         for level in levels:
-            runs = fresh_runs(Path(__file__), ["--worker", method, str(level), repr(delta),
-                                               repr(amp)],
-                              args.repeat if method == "hybrid-ps4" else args.fenics_repeat)
-            best = min(runs, key=lambda r: r["time_s"])
-            row = {"case": CASE, "method": method, "level": level, **best,
-                   "runs_s": " ".join(f"{r['time_s']:.3f}" for r in runs),
-                   "load_avgs": " ".join(r["load_avg"] for r in runs)}
-            row.pop("load_avg")
+            row = {"case": CASE, "method": method, "level": level,
+                   **best_fresh_run(Path(__file__), ["--worker", method, str(level),
+                                                     repr(delta), repr(amp)],
+                                    args.repeat if method == "hybrid-ps4"
+                                    else args.fenics_repeat)}
             rows.append(row)
             print({k: row.get(k) for k in ("method", "level", "dofs", "runs_s", "load_avgs",
                                           "energy_error", "stick_error", "newton_per_substep",
@@ -154,16 +151,7 @@ def summarize(rows: list[dict], out: Path) -> None:
         if r["method"] != "hybrid-ps4":
             print(f"{r['method']} level {r['level']}: {r['newton_per_substep']:.2f} Newton "
                   f"iterations per sub-step, {r['newton_per_step']:.1f} per load step")
-    for metric in METRICS:
-        for slow in ("fenics-p1", "fenics-p2"):
-            at = time_at_error(rows, CASE, metric, slow=slow, min_points=1)
-            if at:
-                target, th, tf = at
-                coarsest = max(r[metric] for r in rows if r["method"] == "hybrid-ps4")
-                bound = ">= " if target > coarsest else ""
-                print(f"{metric}: at error {target:.3g}: hybrid {th:.3g} s, {slow} {tf:.3g} s, "
-                      f"ratio {bound}{tf / th:.3g}" + (f" (hybrid's coarsest level has "
-                                                       f"{coarsest:.3g})" if bound else ""))
+    print_ratios(rows, CASE, METRICS)
     plot_panels(rows, [(CASE, m, f"fretting cycle, cylinder on a nu = 0.4999 block:\n{t}")
                        for m, t in METRICS.items()], out / "fretting_error_vs_time.png",
                 styles=STYLES)
