@@ -1,7 +1,7 @@
 """Error against run time for one fretting cycle: hybrid (ps4) and FEniCSx Nitsche P1 / P2-P1.
 
     python benchmarks/fretting_error_vs_time.py [--hybrid-levels 0 1 2 3 4]
-                                                [--p1-levels 0 1 2] [--p2-levels 0 1]
+                                                [--p1-levels 0] [--p2-levels 0]
                                                 [--repeat 3] [--fenics-repeat 1]
                                                 [--out benchmarks/results] [--replot]
 
@@ -22,7 +22,10 @@ Wall time: each solve (mesh to result) timed inside a fresh process, best of ``r
 processes (``fenics-repeat`` for FEniCSx, whose runs take minutes; the form JIT is on disk
 after the first), with each process's load average. Writes ``fretting_error_vs_time.csv`` and
 ``.png``; prints the time ratio of FEniCSx to hybrid at equal error (log-log interpolation)
-and FEniCSx's Newton iterations per sub-step and per load step; ``--replot`` redoes the
+and FEniCSx's Newton iterations per sub-step and per tangential load step (the press left
+out). Level 0 of FEniCSx takes 2.5-6 min under load (P1: 60 Newton iterations a sub-step),
+hence the default ladders (P2-P1 level 1, 4x the cells and 16 sub-steps a step, was stopped
+unfinished after 3 min for lack of time, not measured). ``--replot`` redoes the
 figure and the ratios from the CSV.
 """
 from __future__ import annotations
@@ -109,8 +112,8 @@ def solve(method: str, level: int, delta: float, amp: float) -> dict:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--hybrid-levels", type=int, nargs="+", default=[0, 1, 2, 3, 4])
-    ap.add_argument("--p1-levels", type=int, nargs="*", default=[0, 1, 2])
-    ap.add_argument("--p2-levels", type=int, nargs="*", default=[0, 1])
+    ap.add_argument("--p1-levels", type=int, nargs="*", default=[0])
+    ap.add_argument("--p2-levels", type=int, nargs="*", default=[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--fenics-repeat", type=int, default=1)
     ap.add_argument("--out", type=Path, default=Path(__file__).with_name("results"))
