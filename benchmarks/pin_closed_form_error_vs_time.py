@@ -1,7 +1,7 @@
 """Error against run time on the pin against an independent reference: the frictionless
 clearance pin's closed form, hybrid (ps4) and FEniCSx Nitsche P1 / P2.
 
-    python benchmarks/pin_closed_form_error_vs_time.py [--hybrid-levels 0 1 2 3 4 5]
+    python benchmarks/pin_closed_form_error_vs_time.py [--hybrid-levels 0 1 2 3]
         [--p1-levels 0 1 2] [--p2-levels 0 1] [--repeat 3] [--fenics-repeat 1]
         [--width 5120] [--check-width 20480] [--out benchmarks/results] [--replot]
 
@@ -22,7 +22,8 @@ plotted: it is converged to ~5e-4 from level 1 on, as small as the plate's effec
 Wall time: each solve timed inside a fresh process, best of ``repeat`` processes
 (``fenics-repeat`` for FEniCSx), each process's load average beside it. Writes
 ``pin_closed_form_error_vs_time.csv`` and ``.png`` and prints the time ratio of FEniCSx P1
-and P2 to hybrid at equal error; ``--replot`` redoes the figure and the ratios from the CSV.
+and P2 to hybrid at equal error (the default ladder: ~40 min under load, FEniCSx P1 level 2
+alone 17 min; hybrid level 3 on this plate has 0.4 M dofs); ``--replot`` redoes the figure and the ratios from the CSV.
 """
 from __future__ import annotations
 
@@ -86,7 +87,7 @@ def solve(method: str, level: int, width: float) -> dict:
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--hybrid-levels", type=int, nargs="+", default=[0, 1, 2, 3, 4, 5])
+    ap.add_argument("--hybrid-levels", type=int, nargs="+", default=[0, 1, 2, 3])
     ap.add_argument("--p1-levels", type=int, nargs="*", default=[0, 1, 2])
     ap.add_argument("--p2-levels", type=int, nargs="*", default=[0, 1])
     ap.add_argument("--repeat", type=int, default=3)
