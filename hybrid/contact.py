@@ -141,6 +141,16 @@ class CondensedContact:
         return np.isfinite(self.mu) & (self.mu > 0)
 
     @cached_property
+    def any_coulomb(self) -> bool:
+        """Whether any pair has Coulomb friction."""
+        return bool(self.coulomb.any())
+
+    @cached_property
+    def coulomb_free(self) -> np.ndarray:
+        """(m,) the Coulomb pairs whose tangential component is not frozen."""
+        return self.coulomb & ~self.frozen
+
+    @cached_property
     def mu_coulomb(self) -> np.ndarray:
         """(m,) ``mu`` of the Coulomb pairs, 0 elsewhere (finite arithmetic on the cone)."""
         return np.where(self.coulomb, self.mu, 0.0)
@@ -287,6 +297,17 @@ def _factor(B: np.ndarray):
     return lu if sla.lapack.dgecon(lu[0], np.abs(B).sum(0).max(), norm="1")[0] > _RCOND else None
 
 
+def _getrs(lu: tuple, rhs: np.ndarray) -> np.ndarray:
+    """``scipy.linalg.lu_solve(lu, rhs)`` (the same LAPACK call) without its per-call checks."""
+    x, info = _DGETRS(*lu, rhs)
+    if info:
+        raise ValueError(f"illegal value in argument {-info} of the LAPACK getrs call")
+    return x
+
+
+_DGETRS = sla.get_lapack_funcs("getrs", dtype=float)
+
+
 @dataclass(frozen=True, eq=False)
 class _PatternSystem:
     """The linear system of one state pattern (see :func:`_solve_pattern`): its equations and
@@ -300,7 +321,7 @@ class _PatternSystem:
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         if self.lu is not None:
-            return sla.lu_solve(self.lu, rhs, check_finite=False)
+            return _getrs(self.lu, rhs)
         x, *_ = np.linalg.lstsq(self.B, rhs, rcond=None)
         scale = max(np.abs(rhs).max(), np.abs(self.B).max() * np.abs(x).max(), 1e-300)
         if not np.isfinite(x).all() or np.abs(self.B @ x - rhs).max() > 1e-9 * scale:
@@ -330,15 +351,21 @@ class _UpdatedSystem:
     Z: np.ndarray
     cap: tuple
 
+    @cached_property
+    def _maps(self):
+        """The base's equations this pattern keeps, and its kept unknowns (base -> own)."""
+        keep = self.kept >= 0
+        return self.rows_kept >= 0, keep, self.kept[keep]
+
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        g0 = np.where(self.rows_kept >= 0, rhs[self.rows_kept], 0.0)
-        w = sla.lu_solve(self.base.lu, g0, check_finite=False)
+        rows, keep, kept = self._maps
+        g0 = np.where(rows, rhs[self.rows_kept], 0.0)
+        w = _getrs(self.base.lu, g0)
         g1 = np.concatenate([-w[self.dropped], rhs[self.new_rows] - self.R @ w])
-        ys = sla.lu_solve(self.cap, g1, check_finite=False)
+        ys = _getrs(self.cap, g1)
         x0 = w - self.Z @ ys
         x = np.empty(len(self.index))
-        keep = self.kept >= 0
-        x[self.kept[keep]] = x0[keep]
+        x[kept] = x0[keep]
         x[self.added] = ys[:len(self.added)]
         return x
 
@@ -464,14 +491,6 @@ def _initial_states(cc: CondensedContact, d: np.ndarray, tol_d: float) -> np.nda
     return np.where(closed, cc.closing, _OPEN)
 
 
-def _coulomb_slack(cc: CondensedContact, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``t_t + mu t_n`` and ``-t_t + mu t_n`` (both <= 0 inside the cone)."""
-    m = cc.m
-    tn, tt = t[:m], t[m:]
-    mu = cc.mu_coulomb
-    return tt + mu * tn, -tt + mu * tn
-
-
 def _rate_consistent(cc: CondensedContact, t, d, states, xi, tdot, ddot, tol_t, tol_d):
     """The pattern the rates of a trial pattern call for at the current point.
 
@@ -485,28 +504,29 @@ def _rate_consistent(cc: CondensedContact, t, d, states, xi, tdot, ddot, tol_t, 
     m = cc.m
     c = cc.indicator_scale
     new = states.copy()
-    new_xi = xi.copy()
     tn, tt = t[:m], t[m:]
     closed = states != _OPEN
-    at_zero = (closed & (tn >= -tol_t)) | (~closed & (d[:m] <= tol_d))
+    at_zero = np.where(closed, tn >= -tol_t, d[:m] <= tol_d)
     indicator = -tdot[:m] - c * ddot[:m]
     # a degenerate pair (|indicator| <= tol: neither pressure nor gap changes) keeps its
     # state, which stops the open/close flip-flop of a pair that touches with no force
     new[at_zero & closed & (indicator < -tol_t)] = _OPEN
     reopen = at_zero & ~closed & (indicator > tol_t)
     new[reopen] = cc.closing[reopen]
-    if cc.coulomb.any():
-        mu = cc.mu_coulomb
-        p, pdot = -tn, -tdot[:m]
-        lam = tdot[m:] + c * ddot[m:]
-        now_closed = new != _OPEN
-        free_dir = (np.abs(tt) <= tol_t) & (p <= tol_t)   # at the apex of the cone
-        on_cone = now_closed & ~cc.frozen & cc.coulomb & ((np.abs(tt) >= mu * p - tol_t) | free_dir)
-        direction = np.where(free_dir, np.sign(lam), np.sign(tt))
-        slips = on_cone & (direction * lam > mu * pdot + tol_t)
-        new[on_cone & slips] = _SLIP
-        new_xi[on_cone & slips] = direction[on_cone & slips]
-        new[on_cone & ~slips] = _STICK
+    if not cc.any_coulomb:
+        return new, xi.copy()
+    mu = cc.mu_coulomb
+    p = -tn
+    lam = tdot[m:] + c * ddot[m:]
+    free_dir = (np.abs(tt) <= tol_t) & (p <= tol_t)   # at the apex of the cone
+    on_cone = (new != _OPEN) & cc.coulomb_free & ((np.abs(tt) >= mu * p - tol_t) | free_dir)
+    if not on_cone.any():
+        return new, xi.copy()
+    direction = np.where(free_dir, np.sign(lam), np.sign(tt))
+    slips = on_cone & (direction * lam > mu * -tdot[:m] + tol_t)
+    new[slips] = _SLIP
+    new_xi = np.where(slips, direction, xi)
+    new[on_cone & ~slips] = _STICK
     return new, new_xi
 
 
@@ -518,16 +538,19 @@ def _next_event(cc: CondensedContact, states, t, d, tdot, ddot, tol_t, remaining
     m = cc.m
     closed = states != _OPEN
     bound = np.full((4, m), np.inf)
+    tn, tndot = t[:m], tdot[:m]
     with np.errstate(divide="ignore", invalid="ignore"):
-        grow = closed & (tdot[:m] > tol_t)
-        bound[0, grow] = -t[:m][grow] / tdot[:m][grow]
+        grow = closed & (tndot > tol_t)
+        bound[0, grow] = -tn[grow] / tndot[grow]
         shut = ~closed & (ddot[:m] < 0)
         bound[1, shut] = -d[:m][shut] / ddot[:m][shut]
-        if cc.coulomb.any():
-            stick = (states == _STICK) & ~cc.frozen & cc.coulomb
-            for row, (fs, fsdot) in enumerate(zip(_coulomb_slack(cc, t), _coulomb_slack(cc, tdot)), 2):
-                hit = stick & (fsdot > 0)
-                bound[row, hit] = -fs[hit] / fsdot[hit]
+        if cc.any_coulomb:
+            # the two sides of the cone, t_t + mu t_n and -t_t + mu t_n, as rows 2 and 3
+            mu = cc.mu_coulomb
+            fs = np.array([t[m:], -t[m:]]) + mu * tn
+            fsdot = np.array([tdot[m:], -tdot[m:]]) + mu * tndot
+            hit = ((states == _STICK) & cc.coulomb_free) & (fsdot > 0)
+            bound[2:][hit] = -fs[hit] / fsdot[hit]
     first = float(bound.min())
     if not first < remaining:
         return max(remaining, 0.0), []
@@ -556,11 +579,15 @@ def _merge_cycle(cycle: list[str], mu: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return states, xi
 
 
-def _scales(cc: CondensedContact, steps: list[PathStep]) -> tuple[float, float, float]:
-    """Traction, weighted-displacement and driver-force scales of the load ``steps`` (for the
-    tolerances)."""
-    u_scale = f_scale = tf_scale = 0.0
+def _scales_along(cc: CondensedContact, steps: list[PathStep]) -> list[tuple[float, float, float]]:
+    """Traction, weighted-displacement and driver-force scales of the loads reached by the end
+    of each of the ``steps`` (for the tolerances): entry k is that of ``steps[:k + 1]``."""
+    u_scale = f_scale = tf_scale = p_scale = 0.0
     col = np.abs(cc.E).sum(0)
+    g_max = np.abs(cc.G).max(0, initial=0.0)
+    a_max = max(np.abs(np.diag(cc.A)).max(initial=0.0), 1e-300)
+    e_max, c_max, col_max = np.abs(cc.E).max(initial=0.0), max(np.abs(cc.c).max(), 1e-300), col.max(initial=0.0)
+    out = []
     for st in steps:
         for j, (is_force, v) in enumerate(zip(st.force, st.target)):
             if is_force:
@@ -570,15 +597,12 @@ def _scales(cc: CondensedContact, steps: list[PathStep]) -> tuple[float, float, 
                 f_scale = max(f_scale, abs(v))
             else:
                 u_scale = max(u_scale, abs(v))
-    p_scale = max((np.abs(cc.G[:, j]).max() * abs(v) for st in steps for j, v in enumerate(st.loads)),
-                  default=0.0)
-    a_max = max(np.abs(np.diag(cc.A)).max(initial=0.0), 1e-300)
-    # the load's own scale: initial gaps far larger than the indentation must not hide it
-    d_scale = (max(np.abs(cc.E).max(initial=0.0) * u_scale, p_scale, tf_scale * a_max)
-               or max(np.abs(cc.c).max(), 1e-300))
-    t_scale = max(d_scale / a_max, tf_scale)
-    f_scale = max(f_scale, t_scale * col.max(initial=0.0), 1e-300)
-    return t_scale, d_scale, f_scale
+        p_scale = max([p_scale] + [g_max[j] * abs(v) for j, v in enumerate(st.loads)])
+        # the load's own scale: initial gaps far larger than the indentation must not hide it
+        d_scale = max(e_max * u_scale, p_scale, tf_scale * a_max) or c_max
+        t_scale = max(d_scale / a_max, tf_scale)
+        out.append((t_scale, d_scale, max(f_scale, t_scale * col_max, 1e-300)))
+    return out
 
 
 def _check_path(cc: CondensedContact, steps) -> list[PathStep]:
@@ -617,7 +641,8 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
     p = np.zeros(cc.np_)
     d = cc.kinematics(u, p, t)
     F = cc.forces(u, p, t)
-    states = _initial_states(cc, d, tol * _scales(cc, steps[:1])[1])
+    scales = _scales_along(cc, steps)
+    states = _initial_states(cc, d, tol * scales[0][1])
     xi = np.ones(m)
     cache = _PatternCache(cc)
     iterations = increments = 0
@@ -625,13 +650,16 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
     for k, st in enumerate(steps):
         # the loads reached so far set the tolerances: a later, far larger step must not
         # coarsen them for this one
-        t_scale, d_scale, f_scale = _scales(cc, steps[:k + 1])
+        t_scale, d_scale, f_scale = scales[k]
         tol_t, tol_d = tol * t_scale, tol * d_scale
         force = np.array(st.force)
         target = np.array(st.target)
         du = np.where(force, 0.0, target - u)
         dF = np.where(force, target - F, 0.0)
         dp = np.array(st.loads) - p
+        # the rates' right-hand side: the same for every pattern and increment of the step
+        b = -(cc.E[:, ~force] @ du[~force] + cc.G @ dp)
+        f = dF - cc.K[:, ~force] @ du[~force] - cc.H @ dp
         lam = 0.0
         for inc in range(1, max_increments + 1):
             if lam >= 1.0 - tol:          # the last event fell on the end of the step
@@ -640,8 +668,6 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
             approach = merged = False
             for _ in range(max_inner):
                 iterations += 1
-                b = -(cc.E[:, ~force] @ du[~force] + cc.G @ dp)
-                f = dF - cc.K[:, ~force] @ du[~force] - cc.H @ dp
                 try:
                     tdot, uF = _solve_pattern(cc, cache.get(states, xi, force), b, f)
                     approach = False
@@ -670,7 +696,7 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
                         approach = True
                 ddot = cc.E @ udot + cc.G @ pdot - cc.A @ tdot
                 new, new_xi = _rate_consistent(cc, t, d, states, xi, tdot, ddot, tol_t, tol_d)
-                if np.array_equal(new, states) and np.array_equal(new_xi, xi):
+                if (new == states).all() and (new_xi == xi).all():
                     break
                 sig = _signature(new, new_xi)
                 if sig in seen:
@@ -741,7 +767,7 @@ def active_set_path(cc: CondensedContact, steps, substeps: int = 1, tol: float =
     """
     steps = _check_path(cc, steps)
     m, nd = cc.m, cc.nd
-    t_scale, d_scale, _ = _scales(cc, steps)
+    t_scale, d_scale, _ = _scales_along(cc, steps)[-1]
     tol_t = tol * t_scale
     cN = cc.indicator_scale
     t = np.zeros(2 * m)
