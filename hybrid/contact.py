@@ -539,18 +539,19 @@ def _next_event(cc: CondensedContact, states, t, d, tdot, ddot, tol_t, remaining
     closed = states != _OPEN
     bound = np.full((4, m), np.inf)
     tn, tndot = t[:m], tdot[:m]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        grow = closed & (tndot > tol_t)
-        bound[0, grow] = -tn[grow] / tndot[grow]
-        shut = ~closed & (ddot[:m] < 0)
-        bound[1, shut] = -d[:m][shut] / ddot[:m][shut]
-        if cc.any_coulomb:
-            # the two sides of the cone, t_t + mu t_n and -t_t + mu t_n, as rows 2 and 3
-            mu = cc.mu_coulomb
-            fs = np.array([t[m:], -t[m:]]) + mu * tn
-            fsdot = np.array([tdot[m:], -tdot[m:]]) + mu * tndot
-            hit = ((states == _STICK) & cc.coulomb_free) & (fsdot > 0)
-            bound[2:][hit] = -fs[hit] / fsdot[hit]
+    # each bound only where its denominator is nonzero (where=): no division by zero
+    np.divide(-tn, tndot, out=bound[0], where=closed & (tndot > tol_t))
+    np.divide(-d[:m], ddot[:m], out=bound[1], where=~closed & (ddot[:m] < 0))
+    if cc.any_coulomb:
+        # the two sides of the cone, t_t + mu t_n and -t_t + mu t_n, as rows 2 and 3
+        mu = cc.mu_coulomb
+        fs, fsdot = np.empty((2, m)), np.empty((2, m))
+        fs[0], fs[1], fsdot[0], fsdot[1] = t[m:], -t[m:], tdot[m:], -tdot[m:]
+        fs += mu * tn
+        fsdot += mu * tndot
+        np.negative(fs, out=fs)
+        stick = (states == _STICK) & cc.coulomb_free
+        np.divide(fs, fsdot, out=bound[2:], where=stick & (fsdot > 0))
     first = float(bound.min())
     if not first < remaining:
         return max(remaining, 0.0), []
@@ -586,7 +587,8 @@ def _scales_along(cc: CondensedContact, steps: list[PathStep]) -> list[tuple[flo
     col = np.abs(cc.E).sum(0)
     g_max = np.abs(cc.G).max(0, initial=0.0)
     a_max = max(np.abs(np.diag(cc.A)).max(initial=0.0), 1e-300)
-    e_max, c_max, col_max = np.abs(cc.E).max(initial=0.0), max(np.abs(cc.c).max(), 1e-300), col.max(initial=0.0)
+    e_max, col_max = np.abs(cc.E).max(initial=0.0), col.max(initial=0.0)
+    c_max = max(np.abs(cc.c).max(), 1e-300)
     out = []
     for st in steps:
         for j, (is_force, v) in enumerate(zip(st.force, st.target)):
