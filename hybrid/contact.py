@@ -260,8 +260,8 @@ def _pattern(states: np.ndarray) -> str:
 
 def _signature(states: np.ndarray, xi: np.ndarray) -> str:
     """Pattern with slip directions: O open, S stick, + / - slip along +/- the tangent."""
-    code = np.where(states == _SLIP, np.where(xi > 0, 2, 3), states)
-    return _CODES[code.astype(np.intp)].tobytes().decode()
+    code = states + ((states == _SLIP) & ~(xi > 0))     # SLIP (2) -> 3 along -t
+    return _CODES[code].tobytes().decode()
 
 
 class _Singular(Exception):
@@ -462,21 +462,21 @@ def _pattern_index(cc: CondensedContact, states, xi, force):
     return index, coef
 
 
-def _solve_pattern(cc: CondensedContact, system, b, f):
+def _solve_pattern(cc: CondensedContact, system, bf):
     """Tractions and force-controlled driver displacements for a fixed state pattern.
 
     Unknowns: ``t_n`` of the closed pairs, ``t_t`` of the sticking ones (``t_t = -mu xi t_n``
     substituted for slipping pairs, zero for open or frozen ones) and ``u_F`` (the drivers
     under force control). Equations: ``(E_F u_F - A t)_r = b_r`` on the closed normal and
-    sticking tangential rows, ``(K_FF u_F + E_F^T t) = f`` on the force rows. Returns ``(t,
-    u_F)``; a singular but consistent system gets its minimum-norm solution; ``_Singular``
-    if the right-hand side cannot be met.
+    sticking tangential rows, ``(K_FF u_F + E_F^T t) = f`` on the force rows; ``bf`` is
+    ``[b, f]``. Returns ``(t, u_F)``; a singular but consistent system gets its minimum-norm
+    solution; ``_Singular`` if the right-hand side cannot be met.
     """
     m = cc.m
     index = system.index
     if not len(index):
         return np.zeros(2 * m), np.zeros(0)
-    x = system.solve(np.concatenate([b, f])[index])
+    x = system.solve(bf[index])
     if not np.isfinite(x).all():
         raise _Singular()
     full = np.zeros(2 * m + cc.nd)
@@ -662,16 +662,17 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
         # the rates' right-hand side: the same for every pattern and increment of the step
         b = -(cc.E[:, ~force] @ du[~force] + cc.G @ dp)
         f = dF - cc.K[:, ~force] @ du[~force] - cc.H @ dp
+        bf = np.concatenate([b, f])
         lam = 0.0
         for inc in range(1, max_increments + 1):
             if lam >= 1.0 - tol:          # the last event fell on the end of the step
                 break
-            seen = [_signature(states, xi)]
+            seen = []   # the patterns tried in this increment (signatures), from its first change
             approach = merged = False
             for _ in range(max_inner):
                 iterations += 1
                 try:
-                    tdot, uF = _solve_pattern(cc, cache.get(states, xi, force), b, f)
+                    tdot, uF = _solve_pattern(cc, cache.get(states, xi, force), bf)
                     approach = False
                     udot = du.copy()
                     udot[force] = uF
@@ -683,7 +684,7 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
                             f"in load step {k + 1} at load fraction {lam:.6g} (pattern "
                             f"{_signature(states, xi)}): singular contact system - gross "
                             "sliding, or no friction to hold a tangential load",
-                            history=seen, step=k, lam=lam) from None
+                            history=seen or [_signature(states, xi)], step=k, lam=lam) from None
                     # nothing closed: a free body moves along its unbalanced load
                     KF = cc.K[np.ix_(force, force)]
                     fF = f[force]
@@ -700,6 +701,8 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
                 new, new_xi = _rate_consistent(cc, t, d, states, xi, tdot, ddot, tol_t, tol_d)
                 if (new == states).all() and (new_xi == xi).all():
                     break
+                if not seen:
+                    seen.append(_signature(states, xi))
                 sig = _signature(new, new_xi)
                 if sig in seen:
                     cycle = seen[seen.index(sig):]
@@ -719,14 +722,15 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
             else:
                 raise ConvergenceError(f"stick/slide inner loop did not settle in {max_inner} "
                                        f"iterations in load step {k + 1} at load fraction "
-                                       f"{lam:.6g}", history=seen, step=k, lam=lam)
+                                       f"{lam:.6g}", history=seen or [_signature(states, xi)],
+                                       step=k, lam=lam)
             remaining = np.inf if approach else 1.0 - lam
             dlam, event = _next_event(cc, states, t, d, tdot, ddot, tol_t, remaining)
             if not np.isfinite(dlam):
                 raise ConvergenceError(
                     f"the load cannot reach the target of load step {k + 1}: at load fraction "
                     f"{lam:.6g} no pair carries load and none is closing under the load of "
-                    f"{_names(names, force)}", history=seen,
+                    f"{_names(names, force)}", history=seen or [_signature(states, xi)],
                     step=k, lam=lam)
             t = t + dlam * tdot
             d = d + dlam * ddot
@@ -799,7 +803,7 @@ def active_set_path(cc: CondensedContact, steps, substeps: int = 1, tol: float =
                 b = stick_target - (cc.c + cc.E[:, ~force] @ uD[~force] + cc.G @ pk)
                 f = FF - cc.K[:, ~force] @ uD[~force] - cc.H @ pk
                 try:
-                    t, uF = _solve_pattern(cc, cache.get(states, xi, force), b, f)
+                    t, uF = _solve_pattern(cc, cache.get(states, xi, force), np.concatenate([b, f]))
                 except _Singular:
                     if (states == all_closed).all():
                         raise ConvergenceError(
