@@ -141,6 +141,16 @@ class CondensedContact:
         return np.isfinite(self.mu) & (self.mu > 0)
 
     @cached_property
+    def any_coulomb(self) -> bool:
+        """Whether any pair has Coulomb friction."""
+        return bool(self.coulomb.any())
+
+    @cached_property
+    def coulomb_free(self) -> np.ndarray:
+        """(m,) the Coulomb pairs whose tangential component is not frozen."""
+        return self.coulomb & ~self.frozen
+
+    @cached_property
     def mu_coulomb(self) -> np.ndarray:
         """(m,) ``mu`` of the Coulomb pairs, 0 elsewhere (finite arithmetic on the cone)."""
         return np.where(self.coulomb, self.mu, 0.0)
@@ -250,8 +260,8 @@ def _pattern(states: np.ndarray) -> str:
 
 def _signature(states: np.ndarray, xi: np.ndarray) -> str:
     """Pattern with slip directions: O open, S stick, + / - slip along +/- the tangent."""
-    code = np.where(states == _SLIP, np.where(xi > 0, 2, 3), states)
-    return _CODES[code.astype(np.intp)].tobytes().decode()
+    code = states + ((states == _SLIP) & ~(xi > 0))     # SLIP (2) -> 3 along -t
+    return _CODES[code].tobytes().decode()
 
 
 class _Singular(Exception):
@@ -287,6 +297,17 @@ def _factor(B: np.ndarray):
     return lu if sla.lapack.dgecon(lu[0], np.abs(B).sum(0).max(), norm="1")[0] > _RCOND else None
 
 
+def _getrs(lu: tuple, rhs: np.ndarray) -> np.ndarray:
+    """``scipy.linalg.lu_solve(lu, rhs)`` (the same LAPACK call) without its per-call checks."""
+    x, info = _DGETRS(*lu, rhs)
+    if info:
+        raise ValueError(f"illegal value in argument {-info} of the LAPACK getrs call")
+    return x
+
+
+_DGETRS = sla.get_lapack_funcs("getrs", dtype=float)
+
+
 @dataclass(frozen=True, eq=False)
 class _PatternSystem:
     """The linear system of one state pattern (see :func:`_solve_pattern`): its equations and
@@ -300,7 +321,7 @@ class _PatternSystem:
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         if self.lu is not None:
-            return sla.lu_solve(self.lu, rhs, check_finite=False)
+            return _getrs(self.lu, rhs)
         x, *_ = np.linalg.lstsq(self.B, rhs, rcond=None)
         scale = max(np.abs(rhs).max(), np.abs(self.B).max() * np.abs(x).max(), 1e-300)
         if not np.isfinite(x).all() or np.abs(self.B @ x - rhs).max() > 1e-9 * scale:
@@ -330,15 +351,21 @@ class _UpdatedSystem:
     Z: np.ndarray
     cap: tuple
 
+    @cached_property
+    def _maps(self):
+        """The base's equations this pattern keeps, and its kept unknowns (base -> own)."""
+        keep = self.kept >= 0
+        return self.rows_kept >= 0, keep, self.kept[keep]
+
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        g0 = np.where(self.rows_kept >= 0, rhs[self.rows_kept], 0.0)
-        w = sla.lu_solve(self.base.lu, g0, check_finite=False)
+        rows, keep, kept = self._maps
+        g0 = np.where(rows, rhs[self.rows_kept], 0.0)
+        w = _getrs(self.base.lu, g0)
         g1 = np.concatenate([-w[self.dropped], rhs[self.new_rows] - self.R @ w])
-        ys = sla.lu_solve(self.cap, g1, check_finite=False)
+        ys = _getrs(self.cap, g1)
         x0 = w - self.Z @ ys
         x = np.empty(len(self.index))
-        keep = self.kept >= 0
-        x[self.kept[keep]] = x0[keep]
+        x[kept] = x0[keep]
         x[self.added] = ys[:len(self.added)]
         return x
 
@@ -435,21 +462,21 @@ def _pattern_index(cc: CondensedContact, states, xi, force):
     return index, coef
 
 
-def _solve_pattern(cc: CondensedContact, system, b, f):
+def _solve_pattern(cc: CondensedContact, system, bf):
     """Tractions and force-controlled driver displacements for a fixed state pattern.
 
     Unknowns: ``t_n`` of the closed pairs, ``t_t`` of the sticking ones (``t_t = -mu xi t_n``
     substituted for slipping pairs, zero for open or frozen ones) and ``u_F`` (the drivers
     under force control). Equations: ``(E_F u_F - A t)_r = b_r`` on the closed normal and
-    sticking tangential rows, ``(K_FF u_F + E_F^T t) = f`` on the force rows. Returns ``(t,
-    u_F)``; a singular but consistent system gets its minimum-norm solution; ``_Singular``
-    if the right-hand side cannot be met.
+    sticking tangential rows, ``(K_FF u_F + E_F^T t) = f`` on the force rows; ``bf`` is
+    ``[b, f]``. Returns ``(t, u_F)``; a singular but consistent system gets its minimum-norm
+    solution; ``_Singular`` if the right-hand side cannot be met.
     """
     m = cc.m
     index = system.index
     if not len(index):
         return np.zeros(2 * m), np.zeros(0)
-    x = system.solve(np.concatenate([b, f])[index])
+    x = system.solve(bf[index])
     if not np.isfinite(x).all():
         raise _Singular()
     full = np.zeros(2 * m + cc.nd)
@@ -462,14 +489,6 @@ def _solve_pattern(cc: CondensedContact, system, b, f):
 def _initial_states(cc: CondensedContact, d: np.ndarray, tol_d: float) -> np.ndarray:
     closed = d[:cc.m] <= tol_d
     return np.where(closed, cc.closing, _OPEN)
-
-
-def _coulomb_slack(cc: CondensedContact, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``t_t + mu t_n`` and ``-t_t + mu t_n`` (both <= 0 inside the cone)."""
-    m = cc.m
-    tn, tt = t[:m], t[m:]
-    mu = cc.mu_coulomb
-    return tt + mu * tn, -tt + mu * tn
 
 
 def _rate_consistent(cc: CondensedContact, t, d, states, xi, tdot, ddot, tol_t, tol_d):
@@ -485,28 +504,29 @@ def _rate_consistent(cc: CondensedContact, t, d, states, xi, tdot, ddot, tol_t, 
     m = cc.m
     c = cc.indicator_scale
     new = states.copy()
-    new_xi = xi.copy()
     tn, tt = t[:m], t[m:]
     closed = states != _OPEN
-    at_zero = (closed & (tn >= -tol_t)) | (~closed & (d[:m] <= tol_d))
+    at_zero = np.where(closed, tn >= -tol_t, d[:m] <= tol_d)
     indicator = -tdot[:m] - c * ddot[:m]
     # a degenerate pair (|indicator| <= tol: neither pressure nor gap changes) keeps its
     # state, which stops the open/close flip-flop of a pair that touches with no force
     new[at_zero & closed & (indicator < -tol_t)] = _OPEN
     reopen = at_zero & ~closed & (indicator > tol_t)
     new[reopen] = cc.closing[reopen]
-    if cc.coulomb.any():
-        mu = cc.mu_coulomb
-        p, pdot = -tn, -tdot[:m]
-        lam = tdot[m:] + c * ddot[m:]
-        now_closed = new != _OPEN
-        free_dir = (np.abs(tt) <= tol_t) & (p <= tol_t)   # at the apex of the cone
-        on_cone = now_closed & ~cc.frozen & cc.coulomb & ((np.abs(tt) >= mu * p - tol_t) | free_dir)
-        direction = np.where(free_dir, np.sign(lam), np.sign(tt))
-        slips = on_cone & (direction * lam > mu * pdot + tol_t)
-        new[on_cone & slips] = _SLIP
-        new_xi[on_cone & slips] = direction[on_cone & slips]
-        new[on_cone & ~slips] = _STICK
+    if not cc.any_coulomb:
+        return new, xi.copy()
+    mu = cc.mu_coulomb
+    p = -tn
+    lam = tdot[m:] + c * ddot[m:]
+    free_dir = (np.abs(tt) <= tol_t) & (p <= tol_t)   # at the apex of the cone
+    on_cone = (new != _OPEN) & cc.coulomb_free & ((np.abs(tt) >= mu * p - tol_t) | free_dir)
+    if not on_cone.any():
+        return new, xi.copy()
+    direction = np.where(free_dir, np.sign(lam), np.sign(tt))
+    slips = on_cone & (direction * lam > mu * -tdot[:m] + tol_t)
+    new[slips] = _SLIP
+    new_xi = np.where(slips, direction, xi)
+    new[on_cone & ~slips] = _STICK
     return new, new_xi
 
 
@@ -518,16 +538,20 @@ def _next_event(cc: CondensedContact, states, t, d, tdot, ddot, tol_t, remaining
     m = cc.m
     closed = states != _OPEN
     bound = np.full((4, m), np.inf)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        grow = closed & (tdot[:m] > tol_t)
-        bound[0, grow] = -t[:m][grow] / tdot[:m][grow]
-        shut = ~closed & (ddot[:m] < 0)
-        bound[1, shut] = -d[:m][shut] / ddot[:m][shut]
-        if cc.coulomb.any():
-            stick = (states == _STICK) & ~cc.frozen & cc.coulomb
-            for row, (fs, fsdot) in enumerate(zip(_coulomb_slack(cc, t), _coulomb_slack(cc, tdot)), 2):
-                hit = stick & (fsdot > 0)
-                bound[row, hit] = -fs[hit] / fsdot[hit]
+    tn, tndot = t[:m], tdot[:m]
+    # each bound only where its denominator is nonzero (where=): no division by zero
+    np.divide(-tn, tndot, out=bound[0], where=closed & (tndot > tol_t))
+    np.divide(-d[:m], ddot[:m], out=bound[1], where=~closed & (ddot[:m] < 0))
+    if cc.any_coulomb:
+        # the two sides of the cone, t_t + mu t_n and -t_t + mu t_n, as rows 2 and 3
+        mu = cc.mu_coulomb
+        fs, fsdot = np.empty((2, m)), np.empty((2, m))
+        fs[0], fs[1], fsdot[0], fsdot[1] = t[m:], -t[m:], tdot[m:], -tdot[m:]
+        fs += mu * tn
+        fsdot += mu * tndot
+        np.negative(fs, out=fs)
+        stick = (states == _STICK) & cc.coulomb_free
+        np.divide(fs, fsdot, out=bound[2:], where=stick & (fsdot > 0))
     first = float(bound.min())
     if not first < remaining:
         return max(remaining, 0.0), []
@@ -556,11 +580,16 @@ def _merge_cycle(cycle: list[str], mu: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return states, xi
 
 
-def _scales(cc: CondensedContact, steps: list[PathStep]) -> tuple[float, float, float]:
-    """Traction, weighted-displacement and driver-force scales of the load ``steps`` (for the
-    tolerances)."""
-    u_scale = f_scale = tf_scale = 0.0
+def _scales_along(cc: CondensedContact, steps: list[PathStep]) -> list[tuple[float, float, float]]:
+    """Traction, weighted-displacement and driver-force scales of the loads reached by the end
+    of each of the ``steps`` (for the tolerances): entry k is that of ``steps[:k + 1]``."""
+    u_scale = f_scale = tf_scale = p_scale = 0.0
     col = np.abs(cc.E).sum(0)
+    g_max = np.abs(cc.G).max(0, initial=0.0)
+    a_max = max(np.abs(np.diag(cc.A)).max(initial=0.0), 1e-300)
+    e_max, col_max = np.abs(cc.E).max(initial=0.0), col.max(initial=0.0)
+    c_max = max(np.abs(cc.c).max(), 1e-300)
+    out = []
     for st in steps:
         for j, (is_force, v) in enumerate(zip(st.force, st.target)):
             if is_force:
@@ -570,15 +599,12 @@ def _scales(cc: CondensedContact, steps: list[PathStep]) -> tuple[float, float, 
                 f_scale = max(f_scale, abs(v))
             else:
                 u_scale = max(u_scale, abs(v))
-    p_scale = max((np.abs(cc.G[:, j]).max() * abs(v) for st in steps for j, v in enumerate(st.loads)),
-                  default=0.0)
-    a_max = max(np.abs(np.diag(cc.A)).max(initial=0.0), 1e-300)
-    # the load's own scale: initial gaps far larger than the indentation must not hide it
-    d_scale = (max(np.abs(cc.E).max(initial=0.0) * u_scale, p_scale, tf_scale * a_max)
-               or max(np.abs(cc.c).max(), 1e-300))
-    t_scale = max(d_scale / a_max, tf_scale)
-    f_scale = max(f_scale, t_scale * col.max(initial=0.0), 1e-300)
-    return t_scale, d_scale, f_scale
+        p_scale = max([p_scale] + [g_max[j] * abs(v) for j, v in enumerate(st.loads)])
+        # the load's own scale: initial gaps far larger than the indentation must not hide it
+        d_scale = max(e_max * u_scale, p_scale, tf_scale * a_max) or c_max
+        t_scale = max(d_scale / a_max, tf_scale)
+        out.append((t_scale, d_scale, max(f_scale, t_scale * col_max, 1e-300)))
+    return out
 
 
 def _check_path(cc: CondensedContact, steps) -> list[PathStep]:
@@ -617,7 +643,8 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
     p = np.zeros(cc.np_)
     d = cc.kinematics(u, p, t)
     F = cc.forces(u, p, t)
-    states = _initial_states(cc, d, tol * _scales(cc, steps[:1])[1])
+    scales = _scales_along(cc, steps)
+    states = _initial_states(cc, d, tol * scales[0][1])
     xi = np.ones(m)
     cache = _PatternCache(cc)
     iterations = increments = 0
@@ -625,25 +652,27 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
     for k, st in enumerate(steps):
         # the loads reached so far set the tolerances: a later, far larger step must not
         # coarsen them for this one
-        t_scale, d_scale, f_scale = _scales(cc, steps[:k + 1])
+        t_scale, d_scale, f_scale = scales[k]
         tol_t, tol_d = tol * t_scale, tol * d_scale
         force = np.array(st.force)
         target = np.array(st.target)
         du = np.where(force, 0.0, target - u)
         dF = np.where(force, target - F, 0.0)
         dp = np.array(st.loads) - p
+        # the rates' right-hand side: the same for every pattern and increment of the step
+        b = -(cc.E[:, ~force] @ du[~force] + cc.G @ dp)
+        f = dF - cc.K[:, ~force] @ du[~force] - cc.H @ dp
+        bf = np.concatenate([b, f])
         lam = 0.0
         for inc in range(1, max_increments + 1):
             if lam >= 1.0 - tol:          # the last event fell on the end of the step
                 break
-            seen = [_signature(states, xi)]
+            seen = []   # the patterns tried in this increment (signatures), from its first change
             approach = merged = False
             for _ in range(max_inner):
                 iterations += 1
-                b = -(cc.E[:, ~force] @ du[~force] + cc.G @ dp)
-                f = dF - cc.K[:, ~force] @ du[~force] - cc.H @ dp
                 try:
-                    tdot, uF = _solve_pattern(cc, cache.get(states, xi, force), b, f)
+                    tdot, uF = _solve_pattern(cc, cache.get(states, xi, force), bf)
                     approach = False
                     udot = du.copy()
                     udot[force] = uF
@@ -655,7 +684,7 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
                             f"in load step {k + 1} at load fraction {lam:.6g} (pattern "
                             f"{_signature(states, xi)}): singular contact system - gross "
                             "sliding, or no friction to hold a tangential load",
-                            history=seen, step=k, lam=lam) from None
+                            history=seen or [_signature(states, xi)], step=k, lam=lam) from None
                     # nothing closed: a free body moves along its unbalanced load
                     KF = cc.K[np.ix_(force, force)]
                     fF = f[force]
@@ -670,8 +699,10 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
                         approach = True
                 ddot = cc.E @ udot + cc.G @ pdot - cc.A @ tdot
                 new, new_xi = _rate_consistent(cc, t, d, states, xi, tdot, ddot, tol_t, tol_d)
-                if np.array_equal(new, states) and np.array_equal(new_xi, xi):
+                if (new == states).all() and (new_xi == xi).all():
                     break
+                if not seen:
+                    seen.append(_signature(states, xi))
                 sig = _signature(new, new_xi)
                 if sig in seen:
                     cycle = seen[seen.index(sig):]
@@ -691,14 +722,15 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
             else:
                 raise ConvergenceError(f"stick/slide inner loop did not settle in {max_inner} "
                                        f"iterations in load step {k + 1} at load fraction "
-                                       f"{lam:.6g}", history=seen, step=k, lam=lam)
+                                       f"{lam:.6g}", history=seen or [_signature(states, xi)],
+                                       step=k, lam=lam)
             remaining = np.inf if approach else 1.0 - lam
             dlam, event = _next_event(cc, states, t, d, tdot, ddot, tol_t, remaining)
             if not np.isfinite(dlam):
                 raise ConvergenceError(
                     f"the load cannot reach the target of load step {k + 1}: at load fraction "
                     f"{lam:.6g} no pair carries load and none is closing under the load of "
-                    f"{_names(names, force)}", history=seen,
+                    f"{_names(names, force)}", history=seen or [_signature(states, xi)],
                     step=k, lam=lam)
             t = t + dlam * tdot
             d = d + dlam * ddot
@@ -741,7 +773,7 @@ def active_set_path(cc: CondensedContact, steps, substeps: int = 1, tol: float =
     """
     steps = _check_path(cc, steps)
     m, nd = cc.m, cc.nd
-    t_scale, d_scale, _ = _scales(cc, steps)
+    t_scale, d_scale, _ = _scales_along(cc, steps)[-1]
     tol_t = tol * t_scale
     cN = cc.indicator_scale
     t = np.zeros(2 * m)
@@ -771,7 +803,7 @@ def active_set_path(cc: CondensedContact, steps, substeps: int = 1, tol: float =
                 b = stick_target - (cc.c + cc.E[:, ~force] @ uD[~force] + cc.G @ pk)
                 f = FF - cc.K[:, ~force] @ uD[~force] - cc.H @ pk
                 try:
-                    t, uF = _solve_pattern(cc, cache.get(states, xi, force), b, f)
+                    t, uF = _solve_pattern(cc, cache.get(states, xi, force), np.concatenate([b, f]))
                 except _Singular:
                     if (states == all_closed).all():
                         raise ConvergenceError(
