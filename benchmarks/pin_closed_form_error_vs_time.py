@@ -30,19 +30,18 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import hybrid  # noqa: E402
 from hybrid import Load, Material, PinCase  # noqa: E402
 from hybrid.theory import contact_modulus, pin_contact_for_load  # noqa: E402
 
 from _common import best_fresh_run, provenance, read_csv, write_csv  # noqa: E402
 from error_vs_time import plot_panels, print_ratios  # noqa: E402
+from pin_error_vs_time import solve_pin_by  # noqa: E402
 
 PLATE = Material.isotropic(10.0, 0.3, "stress")
 RIGID = Material.isotropic(1e4, 0.3, "stress")
@@ -71,16 +70,8 @@ def solve(method: str, level: int, width: float) -> dict:
     """One solve (the worker of a fresh process)."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    case = pin_case(width)
-    t0 = time.perf_counter()
-    if method == "hybrid-ps4":
-        res = hybrid.solve_pin(case.with_(mesh={"level": level}))
-        dofs, half = int(res.u.size), float(np.mean(res.contact_half_angle_bounds))
-    else:
-        import verification
-        res = verification.solve_pin(case, degree=int(method[-1]), level=level)
-        dofs, half = res.stats["free_dofs"], float(res.contact_half_angle)
-    return {"time_s": time.perf_counter() - t0, "dofs": dofs,
+    res, dofs, half, wall = solve_pin_by(method, pin_case(width), level)
+    return {"time_s": wall, "dofs": dofs,
             "peak_hoop": float(res.hole.sigma_tt.max()),
             "peak_pressure": float(-res.hole.sigma_rr.min()), "half_angle": half}
 

@@ -53,7 +53,9 @@ def pin_case() -> PinCase:
                    load=Load(control="force", value=sigma_b))
 
 
-def _run(method: str, case: PinCase, level: int) -> dict:
+def solve_pin_by(method: str, case: PinCase, level: int) -> tuple:
+    """``(result, dofs, contact half-angle (deg), wall time (s))`` of ``case`` solved by
+    ``method`` (``"hybrid-ps4"``, ``"fenics-p1"``, ``"fenics-p2"``) on mesh ``level``."""
     t0 = time.perf_counter()
     if method == "hybrid-ps4":
         res = hybrid.solve_pin(case.with_(mesh={"level": level}))
@@ -62,7 +64,11 @@ def _run(method: str, case: PinCase, level: int) -> dict:
         import verification
         res = verification.solve_pin(case, degree=int(method[-1]), level=level)
         dofs, half = res.stats["free_dofs"], float(res.contact_half_angle)
-    wall = time.perf_counter() - t0
+    return res, dofs, half, time.perf_counter() - t0
+
+
+def _run(method: str, case: PinCase, level: int) -> dict:
+    res, dofs, half, wall = solve_pin_by(method, case, level)
     return {"time_s": wall, "dofs": dofs, "stt_max": float(res.hole.sigma_tt.max()),
             "srr_min": float(res.hole.sigma_rr.min()), "half_angle": half}
 
