@@ -151,16 +151,15 @@ def test_verification_solves_a_laminate_as_its_smeared_plate():
 
 
 @pytest.mark.parametrize("case, missing", [
-    (pin_case(Material.orthotropic(30.0, 18.0, 18.0, 0.2, 0.2, 0.2, 0.7, angle=45.0,
-                                   plane="stress")), "the full pin model"),
-    (pin_case(model="full"), "the full pin model"),
+    (pin_case(model="full", clearance=-1e-3), "an interference fit on the full pin model"),
     (pin_case(mu=float("inf")), "a bonded pin"),
-    (pin_case(load=[LoadStep(0.01), LoadStep(0.02)]), "load histories"),
-    (pin_case(bypass=(0.01, 0.02), load=[LoadStep(0.0), LoadStep(0.02)]), "load histories"),
-    (pin_case(bypass=0.01, load=[LoadStep(0.01), LoadStep(0.02)]), "load histories"),
+    (pin_case(load=[LoadStep(0.01), LoadStep(0.0)]), "force control to a bearing load 0"),
+    (pin_case(bypass=(0.01, 0.02), load=[LoadStep(0.0), LoadStep(0.02)]),
+     "a bypass in a load history"),
+    (pin_case(bypass=0.01, load=[LoadStep(0.01), LoadStep(0.02)]), "a bypass in a load history"),
     (pin_case(bypass=0.01, clearance=-1e-3, load=[LoadStep(0.0), LoadStep(0.02)]),
      "bypass first with an interference fit"),
-], ids=["off-axis-plate", "model-full", "bonded", "history", "bypass-grows-in-step-2",
+], ids=["full-interference", "bonded", "force-to-zero", "bypass-grows-in-step-2",
         "bearing-in-step-1", "bypass-first-interference"])
 def test_unsupported_pin_cases_are_refused_by_name(case, missing):
     with pytest.raises(UnsupportedCase) as info:

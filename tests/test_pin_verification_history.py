@@ -1,5 +1,5 @@
-"""Pin histories in verification: the full model (the rigid core's u_y a second, displacement-
-driven channel) and displacement-controlled load histories (bearing, transverse load, its
+"""Pin histories in verification: the full model (the rigid core's u_y a second channel) and
+load histories under displacement or force control (bearing, transverse load, its
 reversal), against the half model and against hybrid.solve_pin."""
 from __future__ import annotations
 
@@ -36,26 +36,24 @@ def history_case(plate=ISO, steps=HISTORY, **kw) -> PinCase:
     history_case(steps=HISTORY + (LoadStep(0.0, 0.0, "displacement"),), clearance=0.0),
     PinCase(plate=ISO, load=(LoadStep(BEARING, 0.0, "displacement"),
                              LoadStep(0.5 * BEARING, 0.0, "displacement"))),
+    PinCase(plate=OFF_AXIS, load=Load(control="force", value=0.01)),
+    history_case(steps=(LoadStep(0.01), LoadStep(0.01, 0.002))),
+    history_case(steps=(LoadStep(BEARING, 0.0, "displacement"), LoadStep(0.01))),
 ], ids=["transverse-history", "off-axis-step", "off-axis-load", "unloading-neat-fit",
-        "half-model-history"])
-def test_displacement_histories_and_the_full_model_are_supported(case):
+        "half-model-history", "off-axis-force", "force-history", "mixed-controls"])
+def test_histories_and_the_full_model_are_supported(case):
     assert check_supported(case) is None
 
 
 @pytest.mark.parametrize("case, missing", [
-    (PinCase(plate=OFF_AXIS, load=Load(control="force", value=0.01)),
-     "force control on the full pin model"),
-    (history_case(steps=(LoadStep(0.01), LoadStep(0.01, 0.002))),
-     "force control on the full pin model"),
-    (history_case(steps=(LoadStep(BEARING, 0.0, "displacement"), LoadStep(0.01))),
-     "force control on the full pin model"),
     (history_case(clearance=-1e-3), "an interference fit on the full pin model"),
     (history_case(bypass=0.01), "a bypass in a load history"),
     (PinCase(plate=OFF_AXIS, bypass=0.01, load=Load(control="displacement", value=BEARING)),
      "a bypass on the full pin model"),
-], ids=["off-axis-force", "force-history", "mixed-controls", "interference", "bypass-history",
-        "bypass-full"])
-def test_full_model_force_control_and_its_other_gaps_are_refused_by_name(case, missing):
+    (history_case(steps=(LoadStep(0.01), LoadStep(0.0, 0.002))),
+     "load step 2: force control to a bearing load 0 <= 0"),
+], ids=["interference", "bypass-history", "bypass-full", "force-lift-off"])
+def test_the_full_model_gaps_are_refused_by_name(case, missing):
     with pytest.raises(UnsupportedCase) as info:
         check_supported(case)
     assert any(missing in m for m in info.value.missing), info.value.missing

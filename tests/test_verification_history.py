@@ -21,6 +21,8 @@ from verification import NitscheOptions, solve_punch  # noqa: E402
 pytestmark = pytest.mark.dolfinx
 
 T2_07 = hybrid.paper_case("T2-07")          # isotropic block, steel punch, mu = 0.2
+#: a 45 degree ply (plane strain): its shear-normal coupling ties the platen's x and y channels
+OFF_AXIS_BLOCK = hybrid.Material.orthotropic(30.0, 18.0, 18.0, 0.2, 0.2, 0.2, 0.7, angle=45.0)
 D = Control.DISPLACEMENT
 PRESS = 1e-3                                # platen displacement of the press
 MESH = {"degree": 1, "level": 0}
@@ -240,3 +242,58 @@ def test_cattaneo_mindlin_stick_zone_and_shear(fretting):
             assert err <= 0.03, err
     (vlo, vhi), (hlo, hhi) = out["verification"], out["hybrid"]
     assert abs(0.5 * (vlo + vhi) - 0.5 * (hlo + hhi)) <= facet
+
+
+# --- force control of both platen channels (the 2 x 2 bordered correction) -------------------
+
+#: press by force to 0.01 (average pressure), then the average shear +-0.5 mu p (partial slip,
+#: below gross sliding at mu p) and back to zero: hybrid's force-controlled fretting half-cycle
+FORCE_FRETTING = (LoadStep(0.01), LoadStep(0.01, 0.5 * T2_07.mu * 0.01),
+                  LoadStep(0.01, -0.5 * T2_07.mu * 0.01), LoadStep(0.01, 0.0))
+
+
+def test_force_controlled_fretting_is_the_displacement_history_it_reaches():
+    # Each step of the flat punch is one sub-step from the last converged state (the slip
+    # increment from it), so the force run's step k and a displacement run to the platen
+    # displacements the force run reached solve the same discrete problem: the same tractions
+    # and stick/slip states to the solver tolerance (both stop at a residual of at most rtol
+    # times the step's out-of-balance force, ~|F|; tractions ~F / w: held to rtol of the peak
+    # traction, measured 2e-13 of it).
+    force = solve_punch(T2_07.with_(load=FORCE_FRETTING), **MESH)
+    assert force.options["model"] == "full"          # chosen for the tangential load
+    width = 2.0 * T2_07.geometry.half_width            # the full model's punch face
+    assert force.stats["step_cuts"] == 0 and len(force.stats["load_step"]) == len(FORCE_FRETTING)
+    for st, target in zip(force.steps, FORCE_FRETTING):
+        # the targets met to the Newton tolerance (rtol times the step's out-of-balance force)
+        np.testing.assert_allclose(st.platen_force, (target.tangential * width,
+                                                     -target.normal * width),
+                                   rtol=0.0, atol=10 * RTOL * target.normal * width)
+    # partial slip: the +Q step slips at the contact edges only; the reversal turns the shear
+    assert PairState.STICK in force.steps[1].pair_states
+    assert PairState.SLIP in force.steps[1].pair_states
+    assert force.steps[1].platen_u[0] > 0 > force.steps[2].platen_u[0]
+    disp = solve_punch(history(*[(-st.platen_u[1], st.platen_u[0]) for st in force.steps]), **MESH)
+    peak = max(np.abs(st.t_n).max() for st in force.steps)
+    for k, (a, b) in enumerate(zip(force.steps, disp.steps)):
+        np.testing.assert_allclose(b.t_n, a.t_n, rtol=0.0, atol=RTOL * peak, err_msg=k)
+        np.testing.assert_allclose(b.t_t, a.t_t, rtol=0.0, atol=RTOL * peak, err_msg=k)
+        assert b.pair_states == a.pair_states, k
+        np.testing.assert_allclose(b.platen_force, a.platen_force, rtol=0.0,
+                                   atol=RTOL * 0.01 * width, err_msg=k)
+
+
+def test_a_tied_punch_under_force_control_of_both_channels_takes_one_newton_step():
+    # Bonded (mu = inf, the tied law): the residual is linear in u and both platen
+    # displacements, so the exact bordered Newton correction (the 2 x 2 Schur system of the
+    # two unit liftings, cross terms included) meets both force targets in one iteration per
+    # step; the targets are then met to round-off (the load scale times 1e-12). The off-axis
+    # block couples the channels (a tangential platen motion changes F_y), so the cross
+    # terms matter (on the isotropic block they vanish by symmetry).
+    steps = (LoadStep(0.01), LoadStep(0.01, 0.004), LoadStep(0.005, -0.002))
+    res = solve_punch(T2_07.with_(mu=float("inf"), block=OFF_AXIS_BLOCK, load=steps), **MESH)
+    assert res.stats["newton_iterations"] == [1, 1, 1]
+    width = 2.0 * T2_07.geometry.half_width
+    for st, target in zip(res.steps, steps):
+        np.testing.assert_allclose(st.platen_force, (target.tangential * width,
+                                                     -target.normal * width),
+                                   rtol=0.0, atol=1e-12 * 0.01 * width)

@@ -112,14 +112,19 @@ class Variant:
     """Compiled forms of one residual: ``F``, its Jacobian ``J``, ``reaction`` (the residual
     tested with the platen's unit vertical motion: the force the platen exerts on the punch,
     negative pressing), ``reaction_derivative`` (its derivative along the field
-    :attr:`NitscheForms.direction`; force control only, else None) and ``energy`` (the
-    energy whose gradient F is: theta = 1 and a law with a potential, else None)."""
+    :attr:`NitscheForms.direction`; force control only, else None), ``energy`` (the
+    energy whose gradient F is: theta = 1 and a law with a potential, else None) and
+    ``reaction_x``, ``reaction_x_derivative``: the same for the driven platen's unit x
+    motion (the platen's F_x, same sign convention: positive along +x; None where the
+    platen x is not driven, the derivative also without force control)."""
 
     F: Any
     J: Any
     reaction: Any
     reaction_derivative: Any
     energy: Any = None
+    reaction_x: Any = None
+    reaction_x_derivative: Any = None
 
 
 class NitscheForms:
@@ -168,6 +173,10 @@ class NitscheForms:
         self._gamma = self.gamma0 * kb * kp / (kb + kp)
         self._w_top = fem.Function(W)
         self._w_top.x.array[model.top_dofs] = 1.0
+        self._w_x = None
+        if model.top_x is not None:
+            self._w_x = fem.Function(W)
+            self._w_x.x.array[model.top_x_dofs] = 1.0
 
         u = self.u
         Pn = self._P_n(u)
@@ -179,11 +188,7 @@ class NitscheForms:
         potential = law in (Law.FRICTIONLESS, Law.TIED) and symmetric
         F = self._residual(terms.lam_n, terms.lam_t)
         self.exact = self._variant(F, self._energy(terms, law is Law.TIED) if potential else None)
-        self.reaction_x = None
-        if model.top_x is not None:
-            w_x = fem.Function(W)
-            w_x.x.array[model.top_x_dofs] = 1.0
-            self.reaction_x = fem.form(ufl.replace(F, {self._v: w_x}))
+        self.reaction_x = self.exact.reaction_x
         self.fixed = None
         if terms.frozen_lam_t is not None:
             self.fixed = self._variant(self._residual(terms.lam_n, terms.frozen_lam_t),
@@ -265,11 +270,16 @@ class NitscheForms:
             0.5 * self._bulk(self.u, self.u) + dens / self._gamma * self.dS_contact, self.u))
 
     def _variant(self, F, energy) -> Variant:
-        R = ufl.replace(F, {self._v: self._w_top})
-        dR = (fem.form(ufl.derivative(R, self.u, self.direction))
-              if self.direction is not None else None)
-        return Variant(fem.form(F), fem.form(ufl.derivative(F, self.u, self._du)), fem.form(R),
-                       dR, energy)
+        def tested(w):
+            R = ufl.replace(F, {self._v: w})
+            dR = (fem.form(ufl.derivative(R, self.u, self.direction))
+                  if self.direction is not None else None)
+            return fem.form(R), dR
+
+        R, dR = tested(self._w_top)
+        Rx, dRx = tested(self._w_x) if self._w_x is not None else (None, None)
+        return Variant(fem.form(F), fem.form(ufl.derivative(F, self.u, self._du)), R, dR,
+                       energy, Rx, dRx)
 
     def _functionals(self, terms, Pn, Pt, mu) -> None:
         dSc, law = self.dS_contact, self.law

@@ -321,11 +321,20 @@ class Model:
         """The Dirichlet conditions with the driver at ``top_value`` (the scene's)."""
         raise NotImplementedError(type(self).__name__)
 
-    def unit_platen_supports(self) -> list:
-        """The supports with every value 0 except the platen, 1: the lifting of a unit
-        platen displacement (force control; never with a driven platen x, see
-        :func:`verification.check_supported`)."""
-        return self._supports(fem.Constant(self.msh, C.ScalarType(1.0)))
+    def unit_platen_supports(self, x: bool = False) -> list:
+        """The supports with every value 0 except the platen's u_y (``x``: its driven u_x
+        ``top_x``), 1: the lifting of a unit platen motion of that channel (force control)."""
+        one, zero = (fem.Constant(self.msh, C.ScalarType(v)) for v in (1.0, 0.0))
+        if self.top_x is None:
+            if x:
+                raise ValueError(f"{type(self).__name__}: no driven platen x to lift")
+            return self._supports(one)
+        driven = self.top_x
+        self.top_x = one if x else zero
+        try:
+            return self._supports(zero if x else one)
+        finally:
+            self.top_x = driven
 
     def count_free_dofs(self) -> tuple[int, int]:
         """(all dofs, dofs not pinned as unused), global."""

@@ -3,9 +3,11 @@ strategies and adaptive load steps.
 
 Newton. Each iteration assembles the Jacobian of the current residual, factors it with MUMPS
 (PETSc KSP ``preonly`` + LU) and solves for the correction. Under force control the platen
-displacement is one more unknown: the correction is bordered, ``d = z1 + ds z2`` with
-``J z1 = -F`` and ``z2`` the response to a unit platen motion (the same factorization), and
-``ds`` from the linearized reaction ``R + R'(z1) + ds R'(z2) = R_target``.
+displacement of each force-controlled channel (the platen's u_y, and its u_x where the model
+drives it: k = 1 or 2) is one more unknown: the correction is bordered,
+``d = z1 + sum_j ds_j z_j`` with ``J z1 = -F`` and ``z_j`` the response to a unit motion of
+channel j (the same factorization), and the ``ds`` from the k x k Schur system of the
+linearized reactions ``R_i + R_i'(z1) + sum_j ds_j R_i'(z_j) = R_i,target``.
 
 Line searches. ``EXACT`` (for residuals that are the gradient of a convex energy phi: the
 frictionless, tied and fixed-point laws with theta = 1, displacement formulation): the full step if it decreases the
@@ -148,9 +150,11 @@ class Segment:
     """One load step as the path solver marches it, load factor 0 to 1: under ``force``
     control the reaction target moves linearly from ``start[0]`` to ``end[0]`` (the platen's
     u_y is an unknown), else the platen's u_y does; ``start[1]`` to ``end[1]``: the platen's
-    u_x (a model with a driven platen x only); ``traction``: (start, end) of the model's
-    distributed load scale (:attr:`verification.model.Model.traction`; a model with one only),
-    linear in the same load factor."""
+    u_x (a model with a driven platen x only), under ``force`` control its reaction F_x (both
+    channels are force controlled, as hybrid's :class:`hybrid.LoadStep`); ``traction``:
+    (start, end) of the model's distributed load scale
+    (:attr:`verification.model.Model.traction`; a model with one only), linear in the same
+    load factor."""
 
     force: bool
     start: tuple[float, float]
@@ -168,7 +172,8 @@ class PathSolver:
     contact): its load steps are uniform in sqrt(load factor), so that the contact edge
     advances evenly and the first steps, where it moves fastest, are small.
 
-    ``u_x``: the platen's u_x at the end of the first step (a driven platen x only);
+    ``u_x``: the platen's u_x at the end of the first step (a driven platen x only; under
+    force control its reaction F_x, then the trial holds u_x = 0);
     ``bordered``: whether any step is force controlled (default: the first one is);
     ``traction``: the model's distributed load scale at the end of the first step (a model
     with one only), applied in proportion to the first step's load (to the force under force
@@ -196,10 +201,13 @@ class PathSolver:
         self.uvec = C.petsc_vec(forms.u)
         self.x0 = self.uvec.duplicate()
         self.d = self.uvec.duplicate()
-        self.z2 = self.uvec.duplicate() if bordered else None
-        self.unit_bcs = model.unit_platen_supports() if bordered else None
         self.top, self.top_x = model.top, model.top_x
-        self.target: float | None = None  # the current step's reaction target (force control)
+        # per channel (u_y, then u_x where driven): the unit lifting and its response
+        xs = (False, True) if bordered and self.top_x is not None else (False,) if bordered else ()
+        self.unit_bcs = [model.unit_platen_supports(x) for x in xs]
+        self.z = [self.uvec.duplicate() for _ in xs]
+        self.target: float | None = None    # the current step's reaction target (force control)
+        self.target_x: float | None = None  # and the platen's F_x target (a driven x only)
         self.segment: Segment | None = None
         self.step = 0                     # the load step of the history being marched
         self.linear_solves = 0
@@ -208,12 +216,20 @@ class PathSolver:
         self.F_load = 0.0
 
     # --- state ----------------------------------------------------------------------------
-    def _state(self) -> tuple[np.ndarray, float]:
-        return self.forms.u.x.array.copy(), float(self.top.value)
+    def _state(self) -> tuple:
+        """(u, platen u_y) and, where the platen x is driven, its u_x."""
+        s = self.forms.u.x.array.copy(), float(self.top.value)
+        return s if self.top_x is None else s + (float(self.top_x.value),)
+
+    @staticmethod
+    def _x(state) -> float:
+        return state[2] if len(state) > 2 else 0.0
 
     def _restore(self, state) -> None:
         self.forms.u.x.array[:] = state[0]
         self.top.value = state[1]
+        if self.top_x is not None and self.target_x is not None:
+            self.top_x.value = self._x(state)
 
     def _impose_supports(self) -> None:
         C.set_bc(self.uvec, self.model.bcs, None, 1.0)
@@ -230,67 +246,94 @@ class PathSolver:
                 self._total(self.forms.exact.reaction))
 
     # --- Newton ---------------------------------------------------------------------------
-    def _merit(self, eq: Equations) -> tuple[float, float]:
-        """(residual norm including the force equation, reaction mismatch R - R_target)."""
+    def _channels(self, variant: Variant) -> list:
+        """(reaction form, its derivative form, target) of the force-controlled channels."""
+        if self.target is None:
+            return []
+        out = [(variant.reaction, variant.reaction_derivative, self.target)]
+        if self.target_x is not None:
+            out.append((variant.reaction_x, variant.reaction_x_derivative, self.target_x))
+        return out
+
+    def _merit(self, eq: Equations) -> tuple[float, tuple]:
+        """(residual norm including the force equations, reaction mismatches R - R_target
+        per force-controlled channel)."""
         b = eq.residual(self.uvec)
         f2 = b.norm() ** 2
-        mismatch = 0.0
-        if self.target is not None:
-            mismatch = self._total(eq.variant.reaction) - self.target
-            f2 += mismatch ** 2
+        mismatch = tuple(self._total(R) - target for R, _, target in self._channels(eq.variant))
+        f2 += sum(m ** 2 for m in mismatch)
         return math.sqrt(f2), mismatch
 
-    def _slope(self, eq: Equations, mismatch: float, ds: float) -> float:
-        """phi'(a) at the current u: F(u).d + (R - R_target) ds (eq.b holds F(u))."""
-        return eq.b.dot(self.d) + mismatch * ds
+    def _slope(self, eq: Equations, mismatch: tuple, ds: tuple) -> float:
+        """phi'(a) at the current u: F(u).d + sum (R_i - R_i,target) ds_i (eq.b holds F(u))."""
+        return eq.b.dot(self.d) + sum(m * s for m, s in zip(mismatch, ds))
 
-    def _move(self, alpha: float, ds: float, t0: float) -> None:
+    def _drivers(self) -> list:
+        """The driver Constants of the force-controlled channels (platen u_y, u_x)."""
+        return [self.top, self.top_x][:len(self._channels(self.exact.variant))]
+
+    def _move(self, alpha: float, ds: tuple, t0: tuple) -> None:
         self.uvec.waxpy(alpha, self.d, self.x0)
         self.uvec.ghostUpdate(**_FWD)
-        self.top.value = t0 + alpha * ds
+        if not ds:
+            self.top.value = t0[0]
+        for c, s, t in zip(self._drivers(), ds, t0):
+            c.value = t + alpha * s
 
-    def _direction(self, eq: Equations, mismatch: float) -> tuple[bool, float]:
-        """Newton correction into self.d (and the platen correction ds); False if the
-        linear solve failed."""
+    def _direction(self, eq: Equations, mismatch: tuple) -> tuple[bool, tuple]:
+        """Newton correction into self.d (and the driver corrections ds, one per
+        force-controlled channel); False if a linear solve failed."""
         eq.factor()
         rhs = eq.b
         rhs.scale(-1.0)
         ok = eq.solve(rhs, self.d)
         rhs.scale(-1.0)
         self.linear_solves += 1
-        if self.target is None or not ok:
-            return ok, 0.0
-        b2 = self.z2.duplicate()
-        with b2.localForm() as bl:
-            bl.set(0.0)
-        C.apply_lifting(b2, eq.variant.J, self.unit_bcs, None, 1.0)
-        b2.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
-        C.set_bc(b2, self.unit_bcs, None, 1.0)
-        ok = eq.solve(b2, self.z2)
-        b2.destroy()
-        self.linear_solves += 1
+        channels = self._channels(eq.variant)
+        if not channels or not ok:
+            return ok, ()
+        zs = [self.d] + self.z[:len(channels)]
+        for z, bcs in zip(zs[1:], self.unit_bcs):
+            b2 = z.duplicate()
+            with b2.localForm() as bl:
+                bl.set(0.0)
+            C.apply_lifting(b2, eq.variant.J, bcs, None, 1.0)
+            b2.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+            C.set_bc(b2, bcs, None, 1.0)
+            ok = eq.solve(b2, z) and ok
+            b2.destroy()
+            self.linear_solves += 1
         direction = C.petsc_vec(self.forms.direction)
-        slopes = []
-        for z in (self.d, self.z2):
+        # slopes[i][j]: channel i's reaction derivative along z1 (j = 0) and z_j
+        slopes = [[0.0] * len(zs) for _ in channels]
+        for j, z in enumerate(zs):
             z.copy(direction)
             direction.ghostUpdate(**_FWD)
-            slopes.append(self._total(eq.variant.reaction_derivative))
-        if not (ok and slopes[1] != 0.0):
-            return False, 0.0
-        ds = (-mismatch - slopes[0]) / slopes[1]
-        self.d.axpy(ds, self.z2)
+            for i, (_, dR, _) in enumerate(channels):
+                slopes[i][j] = self._total(dR)
+        if len(channels) == 1:
+            if not (ok and slopes[0][1] != 0.0):
+                return False, ()
+            ds = ((-mismatch[0] - slopes[0][0]) / slopes[0][1],)
+        else:
+            S = np.array([row[1:] for row in slopes])
+            if not (ok and np.all(np.isfinite(S)) and np.linalg.cond(S) < 1e14):
+                return False, ()
+            ds = tuple(np.linalg.solve(S, [-m - row[0] for m, row in zip(mismatch, slopes)]))
+        for s, z in zip(ds, zs[1:]):
+            self.d.axpy(s, z)
         self.d.ghostUpdate(**_FWD)
         return True, ds
 
     def _energy(self, eq: Equations) -> float:
         """The energy of eq's residual at the current u (minus the work of the target force)."""
         E = self._total(eq.variant.energy)
-        if self.target is not None:
-            E -= self.target * float(self.top.value)
+        for c, (_, _, target) in zip(self._drivers(), self._channels(eq.variant)):
+            E -= target * float(c.value)
         return E
 
-    def _line_search(self, eq: Equations, kind: LineSearch, f0: float, mismatch: float,
-                     ds: float, t0: float):
+    def _line_search(self, eq: Equations, kind: LineSearch, f0: float, mismatch: tuple,
+                     ds: tuple, t0: tuple):
         """Step length, new merit and mismatch (u and the platen left at the new point)."""
         if kind is LineSearch.EXACT:
             g0 = self._slope(eq, mismatch, ds)
@@ -310,7 +353,7 @@ class PathSolver:
         f, mismatch = self._merit(eq)
         return alpha, f, mismatch
 
-    def _exact(self, eq: Equations, g0: float, ds: float, t0: float):
+    def _exact(self, eq: Equations, g0: float, ds: tuple, t0: tuple):
         """The full step if phi'(1) <= 0.1 |g0| or (with an energy) if it decreases the energy
         by Armijo's rule; else the root of phi' on (0, 1) by the Illinois method (phi convex,
         phi'(0) = g0 < 0), to |phi'(a)| <= 0.1 |g0|."""
@@ -352,7 +395,7 @@ class PathSolver:
                 return out
             if out.iterations == max_it or not math.isfinite(f):
                 return out
-            t0 = float(self.top.value)
+            t0 = (float(self.top.value),) + tuple(float(c.value) for c in self._drivers()[1:])
             self.uvec.copy(self.x0)
             ok, ds = self._direction(eq, mismatch)
             out.iterations += 1
@@ -434,13 +477,16 @@ class PathSolver:
     def _set_load(self, lam: float) -> None:
         (y0, x0), (y1, x1) = self.segment.start, self.segment.end
         y = y0 + lam * (y1 - y0)
+        x = x0 + lam * (x1 - x0)
+        force_x = self.segment.force and self.top_x is not None
+        self.target_x = x if force_x else None
         if self.segment.force:
             self.target = y
         else:
             self.target = None
             self.top.value = y
-        if self.top_x is not None:
-            self.top_x.value = x0 + lam * (x1 - x0)
+        if self.top_x is not None and not force_x:
+            self.top_x.value = x
         if self.model.traction is not None:
             t0, t1 = self.segment.traction
             self.model.traction.value = t0 + lam * (t1 - t0)
@@ -473,6 +519,8 @@ class PathSolver:
             self.forms.u.x.array[:] = cur[0] + r * (cur[0] - prev[0][0])
             self.top.value = cur[1] + r * (cur[1] - prev[0][1])
             self._set_load(new)
+            if self.target_x is not None:
+                self.top_x.value = self._x(cur) + r * (self._x(cur) - self._x(prev[0]))
             self.forms.u_old.x.array[:] = cur[0]
             out, strategy, updates = self.solve_step(tol)
             if not out.converged:
@@ -565,13 +613,13 @@ class PathSolver:
 
     def _trial(self, base, first: int, t0: float, g: float) -> float:
         """One displacement-controlled step from ``base`` (the sub-steps from ``first`` on
-        dropped) by the trial displacement with the traction from ``t0`` by the fraction g of
+        dropped; a driven platen x held at its u_x there) by the trial displacement with the traction from ``t0`` by the fraction g of
         the rest; the reaction as a fraction of the force."""
         del self.steps[first:]
         self.F_load = 0.0
         y0 = base[1]
         self.segment = Segment(False, (y0, 0.0),
-                               (y0 - self.delta + g * self._follow_motion, self.u_x),
+                               (y0 - self.delta + g * self._follow_motion, self._x(base)),
                                (t0, t0 + g * (self.traction - t0)))
         self._restore(base)
         self.march(0.0, (base, 0.0), 1)
@@ -626,7 +674,8 @@ class PathSolver:
         load (if any) kept; uniform sub-steps (the contact zone no longer starts from a
         point)."""
         start_y = self._total(self.forms.exact.reaction) if force else float(self.top.value)
-        start_x = float(self.top_x.value) if self.top_x is not None else 0.0
+        start_x = (0.0 if self.top_x is None else self._total(self.forms.reaction_x) if force
+                   else float(self.top_x.value))
         kept = float(self.model.traction.value) if self.model.traction is not None else 0.0
         self.segment = Segment(force, (start_y, start_x), (y, x), (kept, kept))
         self.step += 1
@@ -676,9 +725,8 @@ class PathSolver:
         return time.perf_counter() - t0
 
     def destroy(self) -> None:
-        for o in (self.x0, self.d, self.z2):
-            if o is not None:
-                o.destroy()
+        for o in (self.x0, self.d, *self.z):
+            o.destroy()
         self.exact.destroy()
         if self.fixed is not None:
             self.fixed.destroy()

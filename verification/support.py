@@ -14,9 +14,10 @@ control; mu = 0, finite Coulomb friction, mu = inf (tied for a flat punch, full 
 in contact for curved profiles); any Material (plane strain or stress, any fiber angle); the
 half model for mirror-symmetric materials and the full model otherwise. Punch load
 histories: steps under displacement control (u_y and u_x of the platen; a tangential load
-runs on the full model with the platen driven in x) or force control of the normal channel
-(to a positive load: at zero force the platen has no stiffness once the punch lifts off) in a
-history without tangential load (a tangential force channel is not modelled). For the pin: any
+runs on the full model with the platen driven in x) or force control of both channels (the
+platen's F_y and, with a tangential load, F_x: hybrid's force-controlled fretting) to a
+positive normal load (at zero normal force the platen has no stiffness once the punch lifts
+off). For the pin: any
 radius, clearance (an interference fit too: clearance < 0), plate size and core, displacement
 and force control, mu = 0 or finite Coulomb friction, rollers or a clamped reacted edge, a
 bypass stress (``case.bypass``, tension or compression) applied in proportion to the bearing
@@ -24,12 +25,13 @@ load of the single Load (hybrid's proportional path), or first, then held while 
 load is applied (the history ``(LoadStep(0), LoadStep(s_b))`` under force control with one
 bypass target, not with an interference fit), any Material of plate and pin (a
 :class:`hybrid.Laminate` plate is solved as its smeared plate, ``case.plate``; verification
-has no ply strains); pin load histories of displacement-controlled steps (the rigid core's
+has no ply strains); pin load histories of steps under displacement control (the rigid core's
 u_x = ``normal`` and u_y = ``tangential`` per step: bearing, transverse load, reversal,
-unloading), without bypass. The half model, and the full model (an off-axis plate, a
-transverse load, model "full"; the core's u_y a second channel) under displacement control
-only, without an interference fit or bypass: the core's y channel has no force control
-(every other pin history is refused). For the open hole (:func:`verification.solve_open_hole`):
+unloading) or force control (both channels: the bearing force to a positive ``normal``, the
+core then has stiffness in x, and the transverse force), without bypass. The half model, and
+the full model (an off-axis plate, a transverse load, model "full"; the core's u_y a second
+channel, force controlled with the first under force control) without an interference fit
+or bypass (every other pin history is refused). For the open hole (:func:`verification.solve_open_hole`):
 any plate Material (a Laminate as its smeared plate), size and bypass, on the quarter or the
 full model as hybrid chooses (``case.full_model``). For the two-pin row (:func:`verification.solve_two_pin`): any radius, pitch, clearances,
 plate size and core, a single Load under displacement or force control, each pin's mu = 0 or
@@ -149,10 +151,7 @@ def _history_missing(case) -> list[str]:
         missing += [f"load step {i}: {m}" for m in _unknown_fields(st, "LoadStep", "step")]
         if st.control is not hybrid.Control.FORCE:
             continue
-        if case.tangential:
-            missing.append(f"load step {i}: force control in a history with a tangential load "
-                           "(the platen's x is driven by displacement only)")
-        elif st.normal <= 0.0:
+        if st.normal <= 0.0:
             missing.append(f"load step {i}: force control to a normal load {st.normal:.6g} <= 0 "
                            "(the platen has no stiffness once the punch lifts off)")
     return missing
@@ -171,13 +170,11 @@ def _bypass_first(case) -> bool:
             and targets[0] == targets[1] != 0.0)
 
 
-def _displacement_history(case) -> bool:
-    """Whether a pin case's load is a history of displacement-controlled
-    :class:`hybrid.LoadStep` (the core's u_x and u_y per step)."""
+def _step_history(case) -> bool:
+    """Whether a pin case's load is a history of :class:`hybrid.LoadStep` (the core's u_x and
+    u_y, or its forces, per step)."""
     load = case.load
-    return (type(load) is tuple
-            and all(type(s) is hybrid.LoadStep and s.control is hybrid.Control.DISPLACEMENT
-                    for s in load))
+    return type(load) is tuple and all(type(s) is hybrid.LoadStep for s in load)
 
 
 def _pin_missing(case) -> list[str]:
@@ -185,10 +182,13 @@ def _pin_missing(case) -> list[str]:
         missing = _fields_missing(case, "PinCase", ("plate", "pin"))
         if case.clearance < 0.0:
             missing.append(f"bypass first with an interference fit (clearance {case.clearance!r})")
-    elif _displacement_history(case):
+    elif _step_history(case):
         missing = _fields_missing(case, "PinCase", ("plate", "pin"))
         missing += [f"load step {i}: {m}" for i, st in enumerate(case.load, 1)
                     for m in _unknown_fields(st, "LoadStep", "step")]
+        missing += [f"load step {i}: force control to a bearing load {st.normal:.6g} <= 0 (the "
+                    "core has no stiffness once it lifts off)" for i, st in enumerate(case.load, 1)
+                    if st.control is hybrid.Control.FORCE and st.normal <= 0.0]
         if any(case.bypass_targets):
             missing.append(f"a bypass in a load history (bypass {case.bypass!r}; only bypass "
                            "first, then the bearing force, is modelled)")
@@ -197,11 +197,6 @@ def _pin_missing(case) -> list[str]:
     if _value(getattr(case, "model", None)) not in _MODELS:
         missing.append(f"model {_value(case.model)!r}")
     elif case.full_model:
-        if any(st.control is hybrid.Control.FORCE for st in case.history):
-            missing.append("force control on the full pin model (an off-axis plate, a "
-                           f"transverse load or model 'full'; here plate angle "
-                           f"{case.plate.angle} deg, model {_value(case.model)!r}): the core's "
-                           "y channel is displacement driven only")
         if case.clearance < 0.0:
             missing.append(f"an interference fit on the full pin model (clearance "
                            f"{case.clearance!r})")

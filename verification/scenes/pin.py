@@ -44,11 +44,13 @@ The full model (``case.full_model``: an off-axis plate, a transverse load or mod
 the mesh both halves, :mod:`verification.scenes.pin_meshing`): no symmetry line; the core's
 u_y is a second driven channel (the model's ``top_x``), rollers hold the plate's u_y at the
 reacted edge's point on the axis (hybrid's anchor), a clamped edge all of it. A history of
-displacement-controlled :class:`hybrid.LoadStep` (the core's u_x = ``normal``, u_y =
+displacement- or force-controlled :class:`hybrid.LoadStep` (the core's u_x = ``normal``, u_y =
 ``tangential``; half or full model) is followed step by step from the last converged state
 (:meth:`verification.nonlinear.PathSolver.follow`: the slip increment of each sub-step from
-the one before), the state at the end of each step in ``result.steps``. Force control of the
-full model (the core's y channel), bypass in a history and an interference fit on the full
+the one before), the state at the end of each step in ``result.steps``. A force-controlled
+step controls both channels (hybrid's :class:`hybrid.LoadStep`): the core's F_x and, on the
+full model, F_y, targets per modelled part (P / 2 = R sigma_b on the half model, P on the
+full), bordered as one 2 x 2 system. Bypass in a history and an interference fit on the full
 model are refused (:func:`verification.check_supported`).
 """
 from __future__ import annotations
@@ -219,7 +221,7 @@ def _solve(case: PinCase, opts: NitscheOptions, level: int, comm) -> PinVerifica
     t_start = time.perf_counter()
     law = contact_law(case.mu, False)
     # one Load; bypass first: (LoadStep(0), LoadStep(s_b)) with the bypass held; or a history
-    # of displacement-controlled steps (support.py)
+    # of LoadSteps under either control (support.py)
     bypass_first = any(case.bypass_targets) and len(case.history) == 2
     first, *later = case.history[-1:] if bypass_first else case.history
     force_control = first.control is Control.FORCE
@@ -227,8 +229,10 @@ def _solve(case: PinCase, opts: NitscheOptions, level: int, comm) -> PinVerifica
     t_setup0 = time.perf_counter()
     forms = NitscheForms(model, opts, law, force_control)
     R = case.radius
+    # force targets per modelled part: P / 2 = R sigma_b on the half model, P on the full
+    scale = 2.0 * R if model.full else R
     if force_control:
-        target = first.normal * R           # P / 2 on the half model
+        target = first.normal * scale
         trial = target / (model.Eb + model.Ep)
     else:
         target, trial = None, first.normal
@@ -236,7 +240,7 @@ def _solve(case: PinCase, opts: NitscheOptions, level: int, comm) -> PinVerifica
     # the full model ``top_x``, its u_y, along +y)
     path = PathSolver(model, forms, opts, case.clearance > 0.0, -trial, target,
                       f"verification pin {case.name or case.key()}",
-                      u_x=first.tangential if model.full else 0.0,
+                      u_x=first.tangential * (scale if force_control else 1.0) if model.full else 0.0,
                       traction=case.bypass_targets[0])
     t_setup = time.perf_counter() - t_setup0
     fit, steps = {}, []
@@ -247,7 +251,11 @@ def _solve(case: PinCase, opts: NitscheOptions, level: int, comm) -> PinVerifica
     def record() -> None:
         steps.append(_step_state(model, forms, opts))
 
-    t_solve = path.solve([(False, st.normal, st.tangential) for st in later], record,
+    def driven(st) -> tuple[bool, float, float]:
+        force = st.control is Control.FORCE
+        return force, st.normal * (scale if force else 1.0), st.tangential * (scale if force else 1.0)
+
+    t_solve = path.solve([driven(st) for st in later], record,
                          installed=installed if case.clearance < 0.0 else None,
                          traction_first=bypass_first)
     return _result(model, forms, path, opts, level, {

@@ -194,6 +194,10 @@ def _solve(case: PunchCase, opts: NitscheOptions, params: MeshParams, delta, com
     def reaction(st) -> float:
         return -st.normal * width
 
+    def platen_x(st) -> float:
+        """The step's platen u_x, or under force control its F_x (hybrid's ``platen_x``)."""
+        return st.tangential * (width if st.control is Control.FORCE else 1.0)
+
     if first.control is Control.FORCE:
         # a trial displacement below the one that carries the load (the stiffness of either
         # body alone exceeds the series stiffness); the path solver adjusts it if not
@@ -204,7 +208,7 @@ def _solve(case: PunchCase, opts: NitscheOptions, params: MeshParams, delta, com
         delta = first.normal if delta is None else delta
     label = f"verification {case.name or case.key()}"
     path = PathSolver(model, forms, opts, case.profile.kind is not ProfileKind.FLAT, delta,
-                      target, label, u_x=first.tangential, bordered=bordered)
+                      target, label, u_x=platen_x(first), bordered=bordered)
     interface = InterfaceSampler(model, forms)
     steps = []
 
@@ -212,7 +216,7 @@ def _solve(case: PunchCase, opts: NitscheOptions, params: MeshParams, delta, com
         steps.append(interface.step(path))
 
     later = [(st.control is Control.FORCE,
-              reaction(st) if st.control is Control.FORCE else -st.normal, st.tangential)
+              reaction(st) if st.control is Control.FORCE else -st.normal, platen_x(st))
              for st in later]
     t_setup = time.perf_counter() - t_setup0
     try:
