@@ -152,3 +152,43 @@ def test_pin_history_hole_edge_stresses_agree_with_hybrid():
     assert p3 > 1.005 * p2
     # steps 2 and 3 follow from the converged state of the one before: sub-steps of both
     assert sorted(set(res.stats["load_step"])) == [0, 1, 2]
+
+
+# --- the full model under force control (the core's F_x and F_y both force controlled) ----------
+
+#: the bearing stress of P / (E* c) ~ 2 (HISTORY's bearing displacement gives ~ this), then a
+#: transverse force of 0.1 of it (half of mu: below gross sliding of the pin in the hole)
+SIGMA_B = 0.03
+FORCE_HISTORY = (LoadStep(SIGMA_B), LoadStep(SIGMA_B, 0.1 * SIGMA_B))
+
+
+@pytest.mark.dolfinx
+@pytest.mark.slow
+def test_full_model_force_history_hole_edge_stresses_agree_with_hybrid():
+    # Bearing then transverse force on the full model (isotropic plate, c = 2e-3 R, mu = 0.2),
+    # FEniCSx P1 level 0 against hybrid level 3 (its sigma_tt(+-90 deg) converged to 0.17 %
+    # from level 3 to 4, see above). The forces per modelled part (P = 2 R sigma_b on the full
+    # model) are met to the Newton tolerance (rtol times the step's out-of-balance force ~ P:
+    # 10 rtol of P); sigma_tt(+-90 deg) within the 2 %. Measured (FEniCSx - hybrid) /
+    # hybrid: +0.01 / -0.03 % (step 1), -0.06 / -0.05 % (step 2). The core's u_y is not
+    # compared: FEniCSx 6.17e-3, hybrid 6.86e-3 (the transverse stiffness that makes F_y
+    # unconverged in hybrid, 1.5 % per level, above).
+    pytest.importorskip("dolfinx")
+    from verification import NitscheOptions
+    case = history_case(steps=FORCE_HISTORY)
+    res = fem(case, 1, 0)
+    assert res.options["model"] == "full" and len(res.steps) == 2
+    P = 2.0 * case.radius * SIGMA_B
+    rtol = NitscheOptions().rtol
+    for k, st in enumerate(res.steps, 1):
+        target = FORCE_HISTORY[k - 1]
+        assert st.core_force == pytest.approx((target.normal / SIGMA_B * P,
+                                               target.tangential / SIGMA_B * P),
+                                              abs=10 * rtol * P), k
+        ref = hybrid.solve_pin(case.with_(load=FORCE_HISTORY[:k], mesh={"level": 3}))
+        s = ref.bearing_stress
+        for angle in (90.0, -90.0):
+            assert _at(st.theta, st.sigma_tt, angle) == pytest.approx(
+                _at(ref.hole.theta, ref.hole.sigma_tt * s, angle), rel=0.02), (k, angle)
+    # the transverse force moves the core along +y
+    assert res.steps[1].core_u[1] > 0.0

@@ -1,9 +1,10 @@
 """Load histories of the punch in the dolfinx cross-check (:mod:`verification`): a history
 step by step, with the slip increment since the last converged sub-step in the Coulomb law.
 
-P1 on level 0 (the full model's 22 interface facets); ~20 s including form compilation. The
-fretting tests (slow: ~95 s, 140 s on this machine under load; one solve for both) run hybrid's
-Cattaneo-Mindlin case with the mixed formulation."""
+P1 on level 0 (the full model's 22 interface facets); ~20 s including form compilation (the
+force control of both platen channels adds ~10 s). The fretting tests (slow: ~95 s, 140 s on
+this machine under load; one solve for both) run hybrid's Cattaneo-Mindlin case with the mixed
+formulation; its force-controlled version (slow) ~40 s."""
 from __future__ import annotations
 
 import json
@@ -297,3 +298,33 @@ def test_a_tied_punch_under_force_control_of_both_channels_takes_one_newton_step
         np.testing.assert_allclose(st.platen_force, (target.tangential * width,
                                                      -target.normal * width),
                                    rtol=0.0, atol=1e-12 * 0.01 * width)
+
+
+@pytest.mark.slow
+def test_cattaneo_mindlin_under_force_control_of_both_channels():
+    # hybrid's Cattaneo-Mindlin case (see ``fretting``) as hybrid runs it: P and then
+    # Q = 0.6 mu P by force (both platen channels force controlled). The forces are met to
+    # the Newton tolerance (rtol times the step's out-of-balance force ~ the load: 10 rtol of
+    # it); the stick zone c = a sqrt(1 - Q/(mu P)) lies within one facet of verification's
+    # bracket and the shear within 3 % of mu p0 for |x| < 0.9 a, the tolerances of the
+    # displacement-controlled test (test_cattaneo_mindlin_stick_zone_and_shear).
+    from hybrid.theory.partial_slip import cattaneo_tractions, contact_modulus, hertz_contact
+    from studies import partial_slip as ps
+    case, pav = ps.cylinder_case(2)
+    steps = [LoadStep(pav), LoadStep(pav, 0.6 * ps.MU * pav)]
+    res = solve_punch(case.with_(load=steps), **{**FRETTING_MESH, "steps": 4})
+    width = 2.0 * case.geometry.half_width                   # the full model's punch face
+    st = res.steps[1]
+    Q, P = st.platen_force[0], -st.platen_force[1]
+    assert (Q, P) == pytest.approx((0.6 * ps.MU * pav * width, pav * width),
+                                   abs=10 * RTOL * pav * width)
+    e_star = contact_modulus(case.punch, case.block)
+    a = hertz_contact(P, ps.RADIUS, e_star)[0]
+    c = a * np.sqrt(1.0 - Q / (ps.MU * P))
+    lo, hi = ps.stick_bracket(st)
+    facet = 1 / 16
+    assert lo - facet <= c <= hi + facet, (lo, c, hi)
+    p_ref, q_ref = cattaneo_tractions(st.x, P, Q, ps.MU, a)
+    inside = np.abs(st.x) < 0.9 * a
+    err = np.abs(st.t_t - q_ref)[inside].max() / (ps.MU * p_ref.max())
+    assert err <= 0.03, err
