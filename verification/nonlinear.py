@@ -613,8 +613,9 @@ class PathSolver:
 
     def _trial(self, base, first: int, t0: float, g: float) -> float:
         """One displacement-controlled step from ``base`` (the sub-steps from ``first`` on
-        dropped; a driven platen x held at its u_x there) by the trial displacement with the traction from ``t0`` by the fraction g of
-        the rest; the reaction as a fraction of the force."""
+        dropped; a driven platen x held at its u_x there) by the trial displacement with the
+        traction from ``t0`` by the fraction g of the rest; the reaction as a fraction of the
+        force."""
         del self.steps[first:]
         self.F_load = 0.0
         y0 = base[1]
@@ -670,7 +671,8 @@ class PathSolver:
 
     def follow(self, force: bool, y: float, x: float) -> None:
         """The next load step of a history, from the current converged state: to the reaction
-        ``y`` (``force``) or the platen u_y ``y``, and the platen u_x ``x``, the distributed
+        ``y`` (``force``) or the platen u_y ``y``, and the platen u_x ``x`` (``force``: its
+        reaction F_x; a driven platen x only), the distributed
         load (if any) kept; uniform sub-steps (the contact zone no longer starts from a
         point)."""
         start_y = self._total(self.forms.exact.reaction) if force else float(self.top.value)

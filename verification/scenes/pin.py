@@ -236,11 +236,18 @@ def _solve(case: PinCase, opts: NitscheOptions, level: int, comm) -> PinVerifica
         trial = target / (model.Eb + model.Ep)
     else:
         target, trial = None, first.normal
+
+    def driven(st) -> tuple[bool, float, float]:
+        """(force control, the core's x and y targets: forces per modelled part or
+        displacements) of a step."""
+        k = scale if st.control is Control.FORCE else 1.0
+        return st.control is Control.FORCE, st.normal * k, st.tangential * k
+
     # the path solver drives ``top = -delta * load factor``; the core moves along +x (and on
     # the full model ``top_x``, its u_y, along +y)
     path = PathSolver(model, forms, opts, case.clearance > 0.0, -trial, target,
                       f"verification pin {case.name or case.key()}",
-                      u_x=first.tangential * (scale if force_control else 1.0) if model.full else 0.0,
+                      u_x=driven(first)[2] if model.full else 0.0,
                       traction=case.bypass_targets[0])
     t_setup = time.perf_counter() - t_setup0
     fit, steps = {}, []
@@ -250,10 +257,6 @@ def _solve(case: PinCase, opts: NitscheOptions, level: int, comm) -> PinVerifica
 
     def record() -> None:
         steps.append(_step_state(model, forms, opts))
-
-    def driven(st) -> tuple[bool, float, float]:
-        force = st.control is Control.FORCE
-        return force, st.normal * (scale if force else 1.0), st.tangential * (scale if force else 1.0)
 
     t_solve = path.solve([driven(st) for st in later], record,
                          installed=installed if case.clearance < 0.0 else None,
