@@ -203,6 +203,16 @@ class Model:
         mu = itf.friction.coefficient
         return fem.Constant(self.msh, C.ScalarType(0.0 if np.isinf(mu) else mu))
 
+    def traction_work(self, v, amplitude):
+        """The virtual work on ``v`` (the loaded body's test 2-vector) of the described
+        tractions (``self.description``): per traction ``amplitude(channel) * direction . v``
+        over its boundary (facet tag ``self.boundary_tags[boundary]``); ``amplitude``: a
+        channel's load scale (stress units) as UFL or a number."""
+        ds = ufl.Measure("ds", domain=self.msh, subdomain_data=self.facet_tags)
+        return sum(amplitude(t.channel) * sum(C.ScalarType(d) * v[c]
+                                              for c, d in enumerate(t.direction) if d)
+                   * ds(self.boundary_tags[t.boundary]) for t in self.description.tractions)
+
     def described_supports(self, desc, tags: dict) -> list:
         """Zero Dirichlet conditions of the supports of ``desc`` (a
         :class:`hybrid.description.SceneDescription`): on a boundary, the facets of its tag

@@ -109,15 +109,9 @@ def _solve(case: OpenHoleCase, degree: int, level: int, comm) -> OpenHoleVerific
     t_setup0 = time.perf_counter()
     V = model.V
     u, v = fem.Function(V, name="displacement"), ufl.TestFunction(V)
-    ds = ufl.Measure("ds", domain=model.msh, subdomain_data=model.facet_tags)
     # the described tractions: the bypass channel's amplitude along each edge's direction
     (step,) = model.description.path
-    work = 0
-    for t in model.description.tractions:
-        for c, d in enumerate(t.direction):
-            if d:
-                work = work + C.ScalarType(step.target(t.channel) * d) * v[c] \
-                    * ds(model.boundary_tags[t.boundary])
+    work = model.traction_work(v, lambda channel: C.ScalarType(step.target(channel)))
     F = ufl.inner(voigt_stress(u, model.D), voigt_strain(v)) * ufl.dx - work
     eq = Equations(comm, Variant(fem.form(F), fem.form(ufl.derivative(F, u)), None, None),
                    model.bcs, {})

@@ -154,11 +154,7 @@ class PinModel(Model):
         their boundaries (the bypass on the free edge; None without bypass)."""
         if self.traction is None:
             return None
-        ds = ufl.Measure("ds", domain=self.msh, subdomain_data=self.facet_tags)
-        vb = split(v)[1]
-        return sum(self.traction * sum(C.ScalarType(d) * vb[c] for c, d in enumerate(t.direction)
-                                       if d) * ds(self.boundary_tags[t.boundary])
-                   for t in self.description.tractions)
+        return self.traction_work(split(v)[1], lambda channel: self.traction)
 
     def traction_follower(self, u) -> float:
         """The plate's u_x at the hole's front point (R, 0) in the field u (collective): the
