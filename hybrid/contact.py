@@ -264,6 +264,12 @@ def _signature(states: np.ndarray, xi: np.ndarray) -> str:
     return _CODES[code].tobytes().decode()
 
 
+def _tried(seen: list[str], states: np.ndarray, xi: np.ndarray) -> list[str]:
+    """The signatures an increment tried (``seen``, kept from its first change of pattern), or
+    the current one if it changed none: a :class:`ConvergenceError`'s ``history``."""
+    return seen or [_signature(states, xi)]
+
+
 class _Singular(Exception):
     """The linear system of a pattern has no solution for the given right-hand side."""
 
@@ -684,7 +690,7 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
                             f"in load step {k + 1} at load fraction {lam:.6g} (pattern "
                             f"{_signature(states, xi)}): singular contact system - gross "
                             "sliding, or no friction to hold a tangential load",
-                            history=seen or [_signature(states, xi)], step=k, lam=lam) from None
+                            history=_tried(seen, states, xi), step=k, lam=lam) from None
                     # nothing closed: a free body moves along its unbalanced load
                     KF = cc.K[np.ix_(force, force)]
                     fF = f[force]
@@ -722,7 +728,7 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
             else:
                 raise ConvergenceError(f"stick/slide inner loop did not settle in {max_inner} "
                                        f"iterations in load step {k + 1} at load fraction "
-                                       f"{lam:.6g}", history=seen or [_signature(states, xi)],
+                                       f"{lam:.6g}", history=_tried(seen, states, xi),
                                        step=k, lam=lam)
             remaining = np.inf if approach else 1.0 - lam
             dlam, event = _next_event(cc, states, t, d, tdot, ddot, tol_t, remaining)
@@ -730,7 +736,7 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
                 raise ConvergenceError(
                     f"the load cannot reach the target of load step {k + 1}: at load fraction "
                     f"{lam:.6g} no pair carries load and none is closing under the load of "
-                    f"{_names(names, force)}", history=seen or [_signature(states, xi)],
+                    f"{_names(names, force)}", history=_tried(seen, states, xi),
                     step=k, lam=lam)
             t = t + dlam * tdot
             d = d + dlam * ddot
