@@ -7,7 +7,8 @@ Cases: the pin-loaded hole of the README ("The pin-loaded hole": orthotropic pla
 clearance 0.01 R, mu = 0.2, force control to a bearing stress 0.03) on mesh levels
 ``--pin-levels``, and the fretting history of ``benchmarks/bench_fretting.py`` (one monotonic
 solve and the same with ``--cycles`` tangential cycles). Every run is a fresh process (a
-warm-up solve on level 0 first: imports, PETSc start-up), ``--repeat`` runs per case, the
+warm-up solve on level 2 first, the first level MUMPS factors: imports, PETSc start-up),
+``--repeat`` runs per case, the
 load average recorded beside each. Appends one row per run to
 ``benchmarks/results/contact_phase.csv`` and prints the least-squares exponent of the best
 contact-phase time against the number of pairs over the pin levels.
@@ -26,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-FIELDS = ("label", "commit", "case", "level", "run", "dofs", "pairs", "increments",
+FIELDS = ("label", "commit", "case", "level", "run", "dofs", "pairs", "solved_pairs", "increments",
           "pattern_factorizations", "factorization_s", "condensation_s", "contact_s", "total_s",
           "load_avg", "date")
 
@@ -40,7 +41,7 @@ if kind == "pin":
     make = lambda lv: hybrid.PinCase(plate=plate, radius=1.0, clearance=0.01, mu=0.2, width=8.0,
                                      edge_distance=6.0, length=12.0, mesh={"level": lv},
                                      load=hybrid.Load(control="force", value=0.03))
-    solve, case, warm = hybrid.solve_pin, make(level), make(0)
+    solve, case, warm = hybrid.solve_pin, make(level), make(2)
 else:
     from studies.partial_slip import MU, cylinder_case
     base, pav = cylinder_case(level)
@@ -49,13 +50,14 @@ else:
     if kind == "fretting":
         history += [LoadStep(pav, s * q) for _ in range(cycles) for s in (-1.0, 1.0)]
     solve, case = hybrid.solve_punch, base.with_(load=history)
-    warm = base.with_(load=[LoadStep(pav)], mesh={"level": 0})
+    warm = base.with_(load=[LoadStep(pav)], mesh={"level": 2})
 solve(warm)
 t0 = time.perf_counter()
 res = solve(case)
 total = time.perf_counter() - t0
 st = res.stats
-print(json.dumps({"dofs": st["dofs"], "pairs": st["pairs"], "increments": st["increments"],
+print(json.dumps({"dofs": st["dofs"], "pairs": st["pairs"],
+                  "solved_pairs": st.get("solved_pairs", ""), "increments": st["increments"],
                   "pattern_factorizations": st.get("pattern_factorizations", ""),
                   "times": st["times"], "total": total}))
 """
@@ -95,6 +97,7 @@ def main(argv=None) -> int:
                 t = r["times"]
                 row = {"label": args.label, "commit": commit, "case": kind, "level": level,
                        "run": run, "dofs": r["dofs"], "pairs": r["pairs"],
+                       "solved_pairs": r["solved_pairs"],
                        "increments": r["increments"],
                        "pattern_factorizations": r["pattern_factorizations"],
                        "factorization_s": round(t["factorization"], 3),

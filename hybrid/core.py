@@ -14,6 +14,17 @@ gap ``Mhat [min(gap, 0), 0]``, no force) that an extra first step ramps from 0 t
 driver at zero (in the first step's control); the scene's steps follow with it held at 1. The
 contact algorithm is unchanged, the channel is removed from what the core returns, and the
 install step's end is :attr:`ProblemSolution.install`.
+
+Pairs that cannot close (:attr:`ContactProblem.may_close`, a scene's prior): the core condenses
+and solves the pairs marked there only (the Schur complement, the flexibility and the contact
+path scale with their number) and treats the others as open. That is the full problem's
+solution as long as the others stay open and so do the solved pairs next to them (a solved
+pair's line-matrix row reaches its unsolved neighbour's gap): checked at the end of every load
+step (the unsolved pairs' gaps from the recovered displacements, one solve with a right-hand
+side per step) and at every increment (the neighbours' states). If a check fails the whole
+problem is solved again with all pairs (``stats["may_close_widened"]`` says why), and so it is if
+the contact solve of the marked pairs fails; the check is not made between the ends of a load
+step for the unsolved pairs.
 """
 from __future__ import annotations
 
@@ -241,6 +252,78 @@ def _without_install(sol: ContactSolution) -> tuple[ContactSolution, StepEnd]:
     return out, strip(sol.steps[0])
 
 
+class _OutsideMayClose(Exception):
+    """An unsolved pair, or a solved pair next to one, closed: solve all pairs."""
+
+
+def _solved_pairs(problem: ContactProblem) -> np.ndarray | None:
+    """The pairs to condense and solve (bool (m,)), or None for all: ``may_close`` with the
+    interfering pairs (installed at zero load from all pairs' gaps, so then all)."""
+    itf, mask = problem.interface, problem.may_close
+    if itf is None or mask is None or mask.all() or (itf.gap < 0).any():
+        return None
+    return mask
+
+
+def _on_all_pairs(sol: ContactSolution, solved: np.ndarray) -> ContactSolution:
+    """``sol`` of the solved pairs with the unsolved ones added as open pairs (zero traction;
+    their weighted kinematics ``d`` NaN until :func:`_check_open` sets them and those of the
+    solved pairs next to them)."""
+    m, idx = len(solved), np.flatnonzero(solved)
+    rows = np.r_[idx, m + idx]
+
+    def per_row(v, fill=0.0):
+        out = np.full(2 * m, fill)
+        out[rows] = v
+        return out
+
+    def per_pair(v):
+        out = np.zeros(m, np.asarray(v).dtype)
+        out[idx] = v
+        return out
+
+    def pattern(code: str) -> str:
+        out = np.full(m, ord("O"), np.uint8)
+        out[idx] = np.frombuffer(code.encode(), np.uint8)
+        return out.tobytes().decode()
+
+    ends = [StepEnd(per_row(e.t), per_row(e.d, np.nan), per_pair(e.states), per_pair(e.xi), e.u, e.F,
+                    e.p, e.increments) for e in sol.steps]
+    path = [(*row[:5], pattern(row[5])) for row in sol.path]
+    return ContactSolution(per_row(sol.t), per_row(sol.d, np.nan), per_pair(sol.states), per_pair(sol.xi),
+                           sol.u, sol.F, sol.p, sol.increments, sol.iterations, path, ends,
+                           sol.factorizations, [per_row(t) for t in sol.path_t])
+
+
+def _check_open(sol: ContactSolution, solved: np.ndarray, line: np.ndarray, kinematics,
+                tol: float) -> np.ndarray:
+    """Check a solution of the ``solved`` pairs (on all pairs, :func:`_on_all_pairs`) against
+    the full problem (see the module docstring) and complete its ``d`` from the displacements
+    at the ends of the load steps: ``kinematics(ends)`` (2m, k) the relative kinematics
+    ``[gap, 0] + W u`` there. Returns the free displacements at the path's end (its last
+    column) or raises :class:`_OutsideMayClose`."""
+    m = len(solved)
+    border = solved & ((np.abs(line) @ (~solved).astype(float)) > 0)
+    codes = np.frombuffer("".join(row[5] for row in sol.path).encode(), np.uint8).reshape(-1, m)
+    closed = (codes[:, border] != ord("O")).any(axis=0)
+    if closed.any():
+        raise _OutsideMayClose(f"pair {int(np.flatnonzero(border)[closed][0])} next to the "
+                               "pairs outside may_close closed")
+    g, Uf = kinematics(sol.steps)
+    opened = g[:m][~solved]
+    bound = -tol * max(float(np.abs(g[:m]).max()), np.finfo(float).tiny)
+    if (opened < bound).any():
+        j = int(np.flatnonzero(~solved)[np.argmin(opened.min(axis=1))])
+        raise _OutsideMayClose(f"pair {j} outside may_close closed (gap {opened.min():.3g})")
+    Mhat = sp.kron(sp.eye(2), sp.csr_matrix(line), format="csr")
+    reached = (abs(Mhat) @ np.r_[~solved, ~solved].astype(float)) > 0
+    D = Mhat @ g
+    for j, end in enumerate(sol.steps):
+        end.d[reached] = D[reached, j]
+    sol.d[:] = sol.steps[-1].d
+    return Uf[:, -1]
+
+
 def _round_off_free(Kc: np.ndarray, Kdd: np.ndarray) -> np.ndarray:
     # A driver of a body that only the contact holds has an exactly zero condensed stiffness;
     # what is left is cancellation round-off, which for a stiff, nearly incompressible body
@@ -297,6 +380,10 @@ def solve_paths(problem: ContactProblem, paths: list[list[PathStep]], options: S
     ``progress(k, n)``: called once after each load step ``k`` (1-based) of the ``n`` of
     a path has been solved (e.g. a progress line); not part of the case.
 
+    With :attr:`ContactProblem.may_close` only those pairs are condensed and solved, checked
+    and widened to all pairs if need be (the module docstring); ``stats["solved_pairs"]``
+    says how many were.
+
     Raises :class:`hybrid.ConvergenceError` if the contact iteration does not settle or the
     load cannot be carried, ``ValueError`` for invalid input (e.g. an inverted element) and
     :class:`numpy.linalg.LinAlgError` if the structure with its drivers held is not supported.
@@ -306,6 +393,24 @@ def solve_paths(problem: ContactProblem, paths: list[list[PathStep]], options: S
     if not paths or len(timers) != len(paths):
         raise ValueError(f"{len(paths)} load paths for {len(timers)} timers: give at least one "
                          "path and one timer each")
+    solved = _solved_pairs(problem)
+    if solved is not None:
+        try:
+            return _solve_paths(problem, paths, options, timers, progress, events, solved)
+        except (_OutsideMayClose, ConvergenceError) as exc:
+            why = (str(exc) if isinstance(exc, _OutsideMayClose) else
+                   f"the solve of the {int(solved.sum())} may_close pairs failed: {exc}")
+            out = _solve_paths(problem, paths, options, timers, progress, events, None)
+            for ps in out:
+                ps.stats["may_close_widened"] = why
+            return out
+    return _solve_paths(problem, paths, options, timers, progress, events, None)
+
+
+def _solve_paths(problem: ContactProblem, paths: list[list[PathStep]], options: SolverOptions,
+                 timers: list[Timer], progress, events: bool,
+                 solved: np.ndarray | None) -> list[ProblemSolution]:
+    """:func:`solve_paths` on the ``solved`` pairs (bool (m,)) or, None, on all."""
     timer = timers[0]
     dm = dof_map(problem)
     asm = assemble(problem.mesh, problem.materials, problem.element, dm)
@@ -316,9 +421,16 @@ def solve_paths(problem: ContactProblem, paths: list[list[PathStep]], options: S
     m = 0 if itf is None else itf.m
     if itf is not None:
         W_f, W_d, frozen = _contact_operator(problem, dm)
+        Mhat = sp.kron(sp.eye(2), sp.csr_matrix(itf.line_matrix()), format="csr")
+        if solved is None:
+            ms, Ws_f, Ws_d, Ms, gap_s, frozen_s = m, W_f, W_d, Mhat, itf.gap, frozen
+        else:
+            ms, rows = int(solved.sum()), np.r_[solved, solved]
+            Ws_f, Ws_d, Ms = W_f[rows], W_d[rows], Mhat[rows][:, rows]
+            gap_s, frozen_s = itf.gap[solved], frozen[solved]
     try:
         lu = factorize(asm.K, options.backend,
-                       schur_dofs=None if itf is None else np.unique(W_f.indices))
+                       schur_dofs=None if itf is None else np.unique(Ws_f.indices))
     except np.linalg.LinAlgError as exc:
         moduli = [mat.E_ref for mat in set(problem.materials)]
         lo, hi = min(moduli), max(moduli)
@@ -345,19 +457,20 @@ def solve_paths(problem: ContactProblem, paths: list[list[PathStep]], options: S
     mon = (w_drv.T - w_free.T @ Z, w_free.T @ Y) if problem.monitors else None
     cc, contact_stats = None, {}
     if itf is not None:
-        Mhat = sp.kron(sp.eye(2), sp.csr_matrix(itf.line_matrix()), format="csr")
-        monitors = None if mon is None else (*mon, -(Mhat @ (W_f @ Q)).T,
+        monitors = None if mon is None else (*mon, -(Ms @ (Ws_f @ Q)).T,
                                              np.zeros(len(problem.monitors)))
-        cc = CondensedContact(A=Mhat @ (Mhat @ lu.flexibility(W_f)).T,
-                              c=Mhat @ np.r_[itf.gap, np.zeros(m)], e=Mhat @ (W_d - W_f @ Z),
-                              k=Kc, mu=itf.mu, frozen=frozen, G=Mhat @ (W_f @ Y), H=H,
+        mu = itf.mu if solved is None or np.ndim(itf.mu) == 0 else itf.mu[solved]
+        cc = CondensedContact(A=Ms @ (Ms @ lu.flexibility(Ws_f)).T,
+                              c=Ms @ np.r_[gap_s, np.zeros(ms)], e=Ms @ (Ws_d - Ws_f @ Z),
+                              k=Kc, mu=mu, frozen=frozen_s, G=Ms @ (Ws_f @ Y), H=H,
                               monitors=monitors)
-        keep = ~np.r_[np.zeros(m, bool), frozen]
+        contact_stats["solved_pairs"] = ms
+        keep = ~np.r_[np.zeros(ms, bool), frozen_s]
         eig = np.linalg.eigvalsh(cc.A[np.ix_(keep, keep)])
         if eig[0] <= 0:
             raise ConvergenceError(f"the contact flexibility is not positive definite (eigenvalues "
                                    f"{eig[0]:.3e} .. {eig[-1]:.3e}): the structure is not supported")
-        contact_stats = {"contact_condition": float(eig[-1] / eig[0])}
+        contact_stats["contact_condition"] = float(eig[-1] / eig[0])
         if not math.isfinite(contact_stats["contact_condition"]):
             raise ConvergenceError("the contact flexibility has a non-finite condition number")
         timer.lap("condensation")
@@ -389,7 +502,17 @@ def solve_paths(problem: ContactProblem, paths: list[list[PathStep]], options: S
                                           progress=staged_progress)
             sol, install = _without_install(sol) if interference else (sol, None)
             timer.lap("contact")
-            uf = lu.solve(f_free @ sol.p - asm.K_fd @ sol.u - W_f.T @ (Mhat @ sol.t))
+            if solved is None:
+                uf = lu.solve(f_free @ sol.p - asm.K_fd @ sol.u - W_f.T @ (Mhat @ sol.t))
+            else:
+                def kinematics(ends):
+                    U = np.array([e.u for e in ends]).reshape(len(ends), nd).T
+                    P = np.array([e.p for e in ends]).reshape(len(ends), npat).T
+                    T = np.array([e.t for e in ends]).T
+                    Uf = lu.solve(f_free @ P - asm.K_fd @ U - W_f.T @ (Mhat @ T))
+                    return np.r_[itf.gap, np.zeros(m)][:, None] + W_f @ Uf + W_d @ U, Uf
+                sol = _on_all_pairs(sol, solved)
+                uf = _check_open(sol, solved, itf.line_matrix(), kinematics, options.tol)
         u = dm.expand(uf, sol.u)
         if not (np.isfinite(u).all() and np.isfinite(sol.F).all()):
             raise ConvergenceError("the recovered displacements are not finite")

@@ -11,6 +11,7 @@ Every name the description uses must be there (else ``ValueError`` naming it); a
 """
 from __future__ import annotations
 
+import math
 from typing import Mapping
 
 import numpy as np
@@ -78,3 +79,38 @@ def load_path(desc: SceneDescription, problem: ContactProblem) -> list[PathStep]
                             tuple(st.target(ld.name) for ld in problem.loads)))
     return out
 
+
+
+#: A pair is left out of the contact solve (:attr:`ContactProblem.may_close`, checked by the
+#: core) when a rigid translation of the indenter in the direction of every load step opens
+#: it, by more than this angle (radians) from its normal. Contact arcs of pins in clearance
+#: and neat-fit holes end short of 90 deg from the load (the frictionless neat fit at 90 deg,
+#: Persson 1964); the 20 deg beyond keep the pairs next to the unsolved ones open.
+MAY_CLOSE_CONE = math.radians(110.0)
+
+
+def may_close(problem: ContactProblem, paths: list[list[PathStep]],
+              cone: float = MAY_CLOSE_CONE) -> np.ndarray | None:
+    """The pairs of ``problem`` that the load ``paths`` may close: those with
+    ``-n . d >= cos(cone)`` for the direction ``d`` of some step's driver targets (the gap
+    ``g0 + n . (u_A - u_B)`` closes under a translation ``d`` of the indenter A when
+    ``n . d < 0``). None (all pairs) unless every driver moves one rigid body (the same nodes)
+    and every step's nonzero targets share one control; also None if a step has a
+    distributed load (it deforms the target all round) or none moves the drivers."""
+    itf, drivers = problem.interface, problem.drivers
+    if itf is None or not drivers or any(not np.array_equal(d.nodes, drivers[0].nodes)
+                                         for d in drivers):
+        return None
+    axes = np.eye(2)[[int(d.axis) for d in drivers]]
+    directions = []
+    for st in (st for path in paths for st in path):
+        target = np.asarray(st.target, float)
+        moved = target != 0.0
+        if any(st.loads) or len({f for f, m in zip(st.force, moved) if m}) > 1:
+            return None
+        if moved.any():
+            v = target @ axes
+            directions.append(v / np.linalg.norm(v))
+    if not directions:
+        return None
+    return (-itf.normal @ np.array(directions).T >= math.cos(cone)).any(axis=1)

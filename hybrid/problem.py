@@ -295,6 +295,11 @@ class ContactProblem:
     addresses; ``monitors`` are recorded along the path. Without an ``interface`` the problem is
     linear (e.g. an open hole): one solve per load step. The structure with every driver held
     must be free of rigid-body modes (a floating body needs a driver, e.g. a force-free anchor).
+
+    ``may_close`` (m,) bool over :attr:`interface`'s pairs, or None (all): the pairs the load
+    path can close, a scene's prior (e.g. the loaded side of a clearance hole). The core then
+    condenses and solves only those and checks that the others stay open; see
+    :func:`hybrid.core.solve_paths`.
     """
 
     mesh: Mesh
@@ -306,6 +311,7 @@ class ContactProblem:
     drivers: tuple[Driver, ...] = ()
     loads: tuple[DistributedLoad, ...] = ()
     monitors: tuple[Monitor, ...] = ()
+    may_close: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         n = self.mesh.nnodes
@@ -339,6 +345,15 @@ class ContactProblem:
             raise ValueError(f"interface names must be unique, got {[i.name for i in itfs]}")
         object.__setattr__(self, "interface", None if not itfs else itfs[0] if len(itfs) == 1
                            else PairSet(itfs))
+        if self.may_close is not None:
+            mask = np.asarray(self.may_close)
+            m = 0 if self.interface is None else self.interface.m
+            if mask.dtype != bool or mask.shape != (m,) or not mask.any():
+                raise ValueError(f"may_close must be a boolean mask over the {m} contact pairs "
+                                 f"with at least one True, got {mask.dtype} {mask.shape}")
+            mask = mask.copy()
+            mask.setflags(write=False)
+            object.__setattr__(self, "may_close", mask)
 
     #: The pairs the core solves: the one interface itself, several as a :class:`PairSet`, or
     #: None without contact (set from ``interfaces``).

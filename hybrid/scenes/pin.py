@@ -31,7 +31,7 @@ offset of a closed pair in pair spacings and in R; no re-pairing is done.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import Callable
 
@@ -302,8 +302,9 @@ def pin_problem(case: PinCase) -> tuple[ContactProblem, list[PathStep], _Layout]
                              discretize.supports(desc, sites, mesh),
                              discretize.drivers(desc, sites, mesh),
                              discretize.loads(desc, sites, mesh))
+    path = discretize.load_path(desc, problem)
     layout = _Layout(pm, 0, 1 if pm.full else None)
-    return problem, discretize.load_path(desc, problem), layout
+    return replace(problem, may_close=discretize.may_close(problem, [path])), path, layout
 
 
 @dataclass(frozen=True, eq=False)
@@ -544,6 +545,7 @@ def solve_pins(cases, *, events: bool = False) -> list[PinResult]:
     problem, _, lay = pin_problem(next((c for c in cases if any(c.bypass_targets)), first))
     timers[0].lap("mesh")
     paths = [discretize.load_path(describe(c), problem) for c in cases]
+    problem = replace(problem, may_close=discretize.may_close(problem, paths))
     sols = solve_paths(problem, paths, first.solver, timers, events=events)
     # read off one by one, each solution's path arrays released after its read-off
     return [_pin_result(c, problem, lay, sols.pop(0), t) for c, t in zip(cases, timers)]

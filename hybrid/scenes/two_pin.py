@@ -26,7 +26,7 @@ polar components about that hole's centre (theta counter-clockwise from +x, degr
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import numpy as np
@@ -233,7 +233,8 @@ def two_pin_problem(case: TwoPinCase) -> tuple[ContactProblem, list[PathStep], T
     problem = ContactProblem(mesh, materials, tm.body, case.mesh.element.value, interfaces,
                              discretize.supports(desc, sites, mesh),
                              discretize.drivers(desc, sites, mesh))
-    return problem, discretize.load_path(desc, problem), tm
+    path = discretize.load_path(desc, problem)
+    return replace(problem, may_close=discretize.may_close(problem, [path])), path, tm
 
 
 @dataclass(frozen=True, eq=False)
