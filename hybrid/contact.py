@@ -225,8 +225,9 @@ class ContactSolution:
     of every increment, ``path_t``: the tractions t (2m,) at the end of every increment (one
     per ``path`` entry: with ``u`` and ``p`` they fix the whole state there, and between two
     events of the incremental algorithm every quantity is linear in the load fraction), and
-    ``factorizations``, the pattern systems factored. ``s`` and ``P`` are ``u[0]`` and
-    ``F[0]`` (single-driver problems)."""
+    ``factorizations``, the pattern systems factored; ``replayed``, the load steps repeated
+    from an earlier one (:func:`follow_path`). ``s`` and ``P`` are ``u[0]`` and ``F[0]``
+    (single-driver problems)."""
 
     t: np.ndarray
     d: np.ndarray
@@ -241,6 +242,7 @@ class ContactSolution:
     steps: list = field(default_factory=list)
     factorizations: int = 0
     path_t: list = field(default_factory=list)
+    replayed: int = 0
 
     @property
     def s(self) -> float:
@@ -640,6 +642,12 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
     unbalanced load until a pair closes (the load stays). ``max_increments`` bounds the
     increments of each load step. ``names``: channel names for the error messages.
     ``progress(k, n)``: called after load step ``k`` (1-based) of the ``n`` has ended.
+
+    A load step with the controls, targets and loads of an earlier one that starts where that
+    one started (the same pair states and slip directions; tractions, weighted kinematics and
+    driver forces within the tolerances) repeats its increments: the algorithm is
+    deterministic, so they are copied, not recomputed (the steady cycles of a fretting
+    history; :attr:`ContactSolution.replayed` counts them).
     """
     steps = _check_path(cc, steps)
     m, nd = cc.m, cc.nd
@@ -653,8 +661,9 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
     states = _initial_states(cc, d, tol * scales[0][1])
     xi = np.ones(m)
     cache = _PatternCache(cc)
-    iterations = increments = 0
+    iterations = increments = replayed = 0
     path, path_t, ends = [], [], []
+    starts = {}     # the steps' starting points by their loads and pattern: (t, d, F, rows, end)
     for k, st in enumerate(steps):
         # the loads reached so far set the tolerances: a later, far larger step must not
         # coarsen them for this one
@@ -662,6 +671,25 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
         tol_t, tol_d = tol * t_scale, tol * d_scale
         force = np.array(st.force)
         target = np.array(st.target)
+        key = b"|".join(np.asarray(a).tobytes() for a in (force, target, st.loads, states, xi))
+        same = next((s for s in starts.get(key, ()) if np.abs(t - s[0]).max(initial=0.0) <= tol_t
+                     and np.abs(d - s[1]).max(initial=0.0) <= tol_d
+                     and np.abs(F - s[2]).max(initial=0.0) <= tol * f_scale), None)
+        if same is not None:
+            rows, end = same[3], ends[same[4]]
+            for (ur, Fr, pr, mon, _, pattern), tr in zip(path[rows], path_t[rows]):
+                path.append((ur.copy(), Fr.copy(), pr.copy(), mon.copy(), k, pattern))
+                path_t.append(tr.copy())
+            t, d, states, xi, u, F, p = (a.copy() for a in (end.t, end.d, end.states, end.xi,
+                                                            end.u, end.F, end.p))
+            increments += end.increments
+            replayed += 1
+            ends.append(StepEnd(t.copy(), d.copy(), states.copy(), xi.copy(), u.copy(),
+                                F.copy(), p.copy(), end.increments))
+            if progress is not None:
+                progress(k + 1, len(steps))
+            continue
+        start = (t.copy(), d.copy(), F.copy(), len(path))
         du = np.where(force, 0.0, target - u)
         dF = np.where(force, target - F, 0.0)
         dp = np.array(st.loads) - p
@@ -759,10 +787,11 @@ def follow_path(cc: CondensedContact, steps, tol: float = 1e-9, max_increments: 
                                    history=[q[-1] for q in path[-10:]], step=k, lam=lam)
         ends.append(StepEnd(t.copy(), d.copy(), states.copy(), xi.copy(), u.copy(), F.copy(),
                             p.copy(), inc))
+        starts.setdefault(key, []).append((*start[:3], slice(start[3], len(path)), k))
         if progress is not None:
             progress(k + 1, len(steps))
     return ContactSolution(t, d, states, xi, u, F, p, increments, iterations, path, ends,
-                           cache.factorizations, path_t)
+                           cache.factorizations, path_t, replayed)
 
 
 def active_set_path(cc: CondensedContact, steps, substeps: int = 1, tol: float = 1e-9,

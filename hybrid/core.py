@@ -248,7 +248,7 @@ def _without_install(sol: ContactSolution) -> tuple[ContactSolution, StepEnd]:
             (sol.path[i] for i in keep)]
     out = ContactSolution(sol.t, sol.d, sol.states, sol.xi, sol.u, sol.F, sol.p[:-1],
                           sol.increments, sol.iterations, path, [strip(e) for e in sol.steps[1:]],
-                          sol.factorizations, [sol.path_t[i] for i in keep])
+                          sol.factorizations, [sol.path_t[i] for i in keep], sol.replayed)
     return out, strip(sol.steps[0])
 
 
@@ -292,7 +292,7 @@ def _on_all_pairs(sol: ContactSolution, solved: np.ndarray) -> ContactSolution:
     path = [(*row[:5], pattern(row[5])) for row in sol.path]
     return ContactSolution(per_row(sol.t), per_row(sol.d, np.nan), per_pair(sol.states), per_pair(sol.xi),
                            sol.u, sol.F, sol.p, sol.increments, sol.iterations, path, ends,
-                           sol.factorizations, [per_row(t) for t in sol.path_t])
+                           sol.factorizations, [per_row(t) for t in sol.path_t], sol.replayed)
 
 
 def _check_open(sol: ContactSolution, solved: np.ndarray, line: np.ndarray, kinematics,
@@ -533,7 +533,8 @@ def _solve_paths(problem: ContactProblem, paths: list[list[PathStep]], options: 
         stats = {"dofs": mesh.ndofs, "free_dofs": dm.n_free, "pairs": m, "cells": mesh.ncells,
                  "transition_cells": len(mesh.blocks.get(5, [()])[0]),
                  "increments": sol.increments, "iterations": sol.iterations,
-                 "pattern_factorizations": sol.factorizations, "factor_nnz": lu.nnz,
+                 "pattern_factorizations": sol.factorizations, "replayed_steps": sol.replayed,
+                 "factor_nnz": lu.nnz,
                  "backend": lu.backend.value, "schur_complement": lu.schur_dofs is not None,
                  **contact_stats, **extra}
         out.append(ProblemSolution(problem, asm, u, sol, cc, stats, install, event_u))
