@@ -39,7 +39,8 @@ def main(argv=None) -> int:
     mono = case.with_(load=[LoadStep(pav), LoadStep(pav, q)])
     cycles = mono.with_(load=list(mono.history) + [LoadStep(pav, s * q) for _ in range(args.cycles)
                                                    for s in (-1.0, 1.0)])
-    hybrid.solve_punch(case.with_(load=[LoadStep(pav)], mesh={"level": 0}))   # imports, PETSc start-up
+    # imports, PETSc start-up: level 2 is the first that MUMPS factors (level 0 is SuperLU's)
+    hybrid.solve_punch(case.with_(load=[LoadStep(pav)], mesh={"level": 2}))
     rows = []
     for kind, c in (("monotonic", mono), ("fretting", cycles)):
         runs, res = timed(lambda: hybrid.solve_punch(c), args.repeat)

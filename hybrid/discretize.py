@@ -84,8 +84,9 @@ def load_path(desc: SceneDescription, problem: ContactProblem) -> list[PathStep]
 #: A pair is left out of the contact solve (:attr:`ContactProblem.may_close`, checked by the
 #: core) when a rigid translation of the indenter in the direction of every load step opens
 #: it, by more than this angle (radians) from its normal. Contact arcs of pins in clearance
-#: and neat-fit holes end short of 90 deg from the load (the frictionless neat fit at 90 deg,
-#: Persson 1964); the 20 deg beyond keep the pairs next to the unsolved ones open.
+#: and neat-fit holes end short of 90 deg from the load (the frictionless neat fit at 82-85
+#: deg, :mod:`hybrid.theory.pin`); the 20 deg beyond keep the pairs next to the unsolved
+#: ones open.
 MAY_CLOSE_CONE = math.radians(110.0)
 
 
