@@ -295,15 +295,17 @@ def _on_all_pairs(sol: ContactSolution, solved: np.ndarray) -> ContactSolution:
                            sol.factorizations, [per_row(t) for t in sol.path_t], sol.replayed)
 
 
-def _check_open(sol: ContactSolution, solved: np.ndarray, line: np.ndarray, kinematics,
+def _check_open(sol: ContactSolution, solved: np.ndarray, Mhat: sp.spmatrix, kinematics,
                 tol: float) -> np.ndarray:
     """Check a solution of the ``solved`` pairs (on all pairs, :func:`_on_all_pairs`) against
     the full problem (see the module docstring) and complete its ``d`` from the displacements
     at the ends of the load steps: ``kinematics(ends)`` (2m, k) the relative kinematics
-    ``[gap, 0] + W u`` there. Returns the free displacements at the path's end (its last
-    column) or raises :class:`_OutsideMayClose`."""
+    ``[gap, 0] + W u`` there, ``Mhat`` their weights. Returns the free displacements at the
+    path's end (its last column) or raises :class:`_OutsideMayClose`."""
     m = len(solved)
-    border = solved & ((np.abs(line) @ (~solved).astype(float)) > 0)
+    # rows whose weighted gap reaches an unsolved pair's: those pairs and their solved neighbours
+    reached = (abs(Mhat) @ np.r_[~solved, ~solved].astype(float)) > 0
+    border = solved & reached[:m]
     codes = np.frombuffer("".join(row[5] for row in sol.path).encode(), np.uint8).reshape(-1, m)
     closed = (codes[:, border] != ord("O")).any(axis=0)
     if closed.any():
@@ -315,8 +317,6 @@ def _check_open(sol: ContactSolution, solved: np.ndarray, line: np.ndarray, kine
     if (opened < bound).any():
         j = int(np.flatnonzero(~solved)[np.argmin(opened.min(axis=1))])
         raise _OutsideMayClose(f"pair {j} outside may_close closed (gap {opened.min():.3g})")
-    Mhat = sp.kron(sp.eye(2), sp.csr_matrix(line), format="csr")
-    reached = (abs(Mhat) @ np.r_[~solved, ~solved].astype(float)) > 0
     D = Mhat @ g
     for j, end in enumerate(sol.steps):
         end.d[reached] = D[reached, j]
@@ -512,7 +512,7 @@ def _solve_paths(problem: ContactProblem, paths: list[list[PathStep]], options: 
                     Uf = lu.solve(f_free @ P - asm.K_fd @ U - W_f.T @ (Mhat @ T))
                     return np.r_[itf.gap, np.zeros(m)][:, None] + W_f @ Uf + W_d @ U, Uf
                 sol = _on_all_pairs(sol, solved)
-                uf = _check_open(sol, solved, itf.line_matrix(), kinematics, options.tol)
+                uf = _check_open(sol, solved, Mhat, kinematics, options.tol)
         u = dm.expand(uf, sol.u)
         if not (np.isfinite(u).all() and np.isfinite(sol.F).all()):
             raise ConvergenceError("the recovered displacements are not finite")

@@ -80,7 +80,6 @@ def load_path(desc: SceneDescription, problem: ContactProblem) -> list[PathStep]
     return out
 
 
-
 #: A pair is left out of the contact solve (:attr:`ContactProblem.may_close`, checked by the
 #: core) when a rigid translation of the indenter in the direction of every load step opens
 #: it, by more than this angle (radians) from its normal. Contact arcs of pins in clearance
